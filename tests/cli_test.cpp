@@ -197,6 +197,9 @@ TEST(CliSimulate, SeriesFollowsTheModelThroughAllanDev) {
 void expect_one_line_failure(const std::string& args, const std::string& fragment);
 
 std::string gnss(const std::string& name) { return "'" + data_path("gnss/" + name) + "'"; }
+std::string madoca(const std::string& name) {
+    return "'" + allan::test::example_data_path("madoca_malib_tsukuba_2024/" + name) + "'";
+}
 
 // --- allan psd ------------------------------------------------------------------------------------------
 
@@ -281,7 +284,7 @@ TEST(CliErrors, RtklibBaselineJsonAboutTheMean) {
 TEST(CliErrors, PppAboutTheMeanOfItsFixedEpochs) {
     // MALIB PPP-AR: the mean of its 2836 Q = 1 epochs is 36.0687420437 N, 140.1283468910 E, 112.6029 m
     // (data manifest, 1e-10° = 0.01 mm, 0.1 mm in h). About that point, the Q = 1 errors average to zero.
-    const CommandResult r = run_allan("errors --input " + gnss("MALIB_OSS_data_obsnav_240822-1100.pp.pos") +
+    const CommandResult r = run_allan("errors --input " + madoca("MALIB_OSS_data_obsnav_240822-1100.pp.pos") +
                                       " --ref 36.0687420437,140.1283468910,112.6029 --quality 1 --json");
     ASSERT_EQ(r.status, 0) << r.err;
     const auto j = nlohmann::json::parse(r.out);

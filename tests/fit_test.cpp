@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -170,6 +171,22 @@ TEST(Fit, PppTable7StructureFlickerPlusGaussMarkov) {
         const double median = 0.5 * (estimates[i][3] + estimates[i][4]), sd = 0.5 * (sds[i][3] + sds[i][4]);
         EXPECT_NEAR(median, values[i], sd) << "parameter " << i;
     }
+}
+
+TEST(Fit, BootstrapReportsEachReplicaInOrder) {
+    // The progress hook sees (1, K), (2, K), … (K, K) once each, and a hook changes no estimate.
+    const Model truth = allan::parse_model("white(N=1) + gm(tc=30, sigma=0.5)");
+    const Curve c = allan::overlapping_avar(allan::simulate(truth, 1.0, 20000, 7), 1.0, TauGrid::per_decade(10));
+    FitOptions o;
+    o.tau0 = 1.0;
+    o.bootstrap = 5;
+    const FitResult quiet = allan::fit(c, truth, o);
+    std::vector<std::pair<int, int>> seen;
+    o.on_bootstrap_replica = [&](int done, int all) { seen.emplace_back(done, all); };
+    const FitResult reported = allan::fit(c, truth, o);
+    ASSERT_EQ(seen.size(), 5u);
+    for (int b = 0; b < 5; ++b) EXPECT_EQ(seen[static_cast<std::size_t>(b)], std::make_pair(b + 1, 5));
+    for (std::size_t i = 0; i < quiet.parameters.size(); ++i) EXPECT_EQ(reported.parameters[i].sd, quiet.parameters[i].sd);
 }
 
 TEST(Fit, NonNegativeLeastSquaresOnSmallProblems) {

@@ -463,6 +463,20 @@ TEST(ModelsModel, SumsItsTerms) {
     EXPECT_REL_NEAR(allan::avar_discrete(allan::Term{WhiteNoise{N}}, 4, 0.5), N * N / 2.0, 1e-15);
 }
 
+TEST(ModelsModel, ScaledIsTheModelOfTheScaledSeries) {
+    // AVAR and PSD are quadratic in the data: the model of k·y has k² times every curve (m → mm: k = 1000),
+    // and its correlation time and frequency stay.
+    const double k = 1000.0;
+    const Model model{{WhiteNoise{1.5e-3}, GaussMarkov{124.7, 2.8e-3}, Quantization{1e-4}, FlickerNoise{2e-3},
+                       RandomWalk{1e-5}, RateRamp{1e-7}, Sinusoid{1e-3, 1.0 / 86.0}}};
+    const Model mm = allan::scaled(model, k);
+    for (double T : {0.5, 3.0, 100.0, 5000.0}) EXPECT_REL_NEAR(allan::avar(mm, T), k * k * allan::avar(model, T), 1e-14);
+    const Model stationary{{model.terms[0], model.terms[1], model.terms[2], model.terms[3]}};
+    EXPECT_REL_NEAR(allan::psd(allan::scaled(stationary, -k), 0.01, 1.0), k * k * allan::psd(stationary, 0.01, 1.0), 1e-14);
+    EXPECT_EQ(std::get<GaussMarkov>(mm.terms[1]).tc, 124.7);
+    EXPECT_EQ(std::get<Sinusoid>(mm.terms[6]).f0, 1.0 / 86.0);
+}
+
 TEST(ModelsModel, TermNamesAreTheSpecNames) {
     EXPECT_EQ(allan::term_name(WhiteNoise{}), "white");
     EXPECT_EQ(allan::term_name(FlickerNoise{}), "flicker");

@@ -30,8 +30,9 @@ using allan::io::SolutionFile;
 using allan::io::TimeSystem;
 
 const std::string kDemo1 = "gnss/rtklib_demo1_out.pos";
-const std::string kPpp = "gnss/MALIB_OSS_data_obsnav_240822-1100.pp.pos";
-const std::string kSpp = "gnss/MALIB_OSS_data_obsnav_240822-1100.pp.spp.pos";
+// The MALIB pair is bundled with the examples (examples/data), which tests/data sits two folders below.
+const std::string kPpp = "../../examples/data/madoca_malib_tsukuba_2024/MALIB_OSS_data_obsnav_240822-1100.pp.pos";
+const std::string kSpp = "../../examples/data/madoca_malib_tsukuba_2024/MALIB_OSS_data_obsnav_240822-1100.pp.spp.pos";
 
 std::string slurp(const std::string& name) {
     std::ifstream in(allan::test::data_path(name), std::ios::binary);

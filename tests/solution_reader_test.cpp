@@ -18,6 +18,7 @@ namespace {
 
 using namespace allan::io;
 using allan::test::data_path;
+using allan::test::example_data_path;
 using allan::test::scratch_path;
 
 std::string write(const std::string& name, const std::string& text) {
@@ -28,8 +29,8 @@ std::string write(const std::string& name, const std::string& text) {
 
 TEST(SolutionReader, DetectsEachRealFormat) {
     EXPECT_EQ(read_solution(data_path("gnss/rtklib_demo1_out.pos")).format, "rtklib-enu");
-    EXPECT_EQ(read_solution(data_path("gnss/MALIB_OSS_data_obsnav_240822-1100.pp.pos")).format, "rtklib-llh");
-    EXPECT_EQ(read_solution(data_path("gnss/MALIB_OSS_data_obsnav_240822-1100.pp.spp.pos")).epochs.size(), 3600u);
+    EXPECT_EQ(read_solution(example_data_path("madoca_malib_tsukuba_2024/MALIB_OSS_data_obsnav_240822-1100.pp.pos")).format, "rtklib-llh");
+    EXPECT_EQ(read_solution(example_data_path("madoca_malib_tsukuba_2024/MALIB_OSS_data_obsnav_240822-1100.pp.spp.pos")).epochs.size(), 3600u);
     EXPECT_EQ(read_solution(data_path("gnss/ref_L6.nmea.gz")).format, "nmea");
     using allan::test::pbo_sample::kHeader;
     using allan::test::pbo_sample::kRow1;

@@ -29,6 +29,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <string>
 #include <variant>
@@ -42,6 +43,8 @@ struct FitOptions {
     std::uint64_t seed = 1;   ///< seed of the bootstrap series
     double min_edf = 3;       ///< points with fewer equivalent degrees of freedom are left out
     int max_reweightings = 20;
+    /// Called after each bootstrap replica with (replicas done, replicas in all), e.g. to show progress.
+    std::function<void(int, int)> on_bootstrap_replica;
 };
 
 /// One fitted parameter.
@@ -377,6 +380,7 @@ inline FitResult fit(const Curve& curve, const Model& start, const FitOptions& o
             inner.bootstrap = 0;
             FitResult r = df::fit_points(result.model, df::usable_points(c, options.min_edf), inner);
             replicas.row(b) = df::pack(r.model).transpose();
+            if (options.on_bootstrap_replica) options.on_bootstrap_replica(b + 1, options.bootstrap);
         }
         const Eigen::RowVectorXd mean = replicas.colwise().mean();
         log_sd = ((replicas.rowwise() - mean).colwise().squaredNorm() / std::max(1, options.bootstrap - 1)).cwiseSqrt().transpose();

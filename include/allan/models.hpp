@@ -555,6 +555,27 @@ inline double psd(const Model& model, double f, double tau0) {
     return sum;
 }
 
+/// The model of the series multiplied by k (a change of data unit, e.g. k = 1000 for m → mm): every
+/// amplitude scales by |k| (N, B, K, Q, R, σ, A), times (Tc, f0) are kept, so every AVAR scales by k².
+inline Model scaled(const Model& model, double k) {
+    const double a = std::abs(k);
+    Model out = model;
+    for (Term& t : out.terms)
+        std::visit(
+            [a](auto& term) {
+                using T = std::decay_t<decltype(term)>;
+                if constexpr (std::is_same_v<T, Quantization>) term.Q *= a;
+                else if constexpr (std::is_same_v<T, WhiteNoise>) term.N *= a;
+                else if constexpr (std::is_same_v<T, FlickerNoise>) term.B *= a;
+                else if constexpr (std::is_same_v<T, RandomWalk>) term.K *= a;
+                else if constexpr (std::is_same_v<T, RateRamp>) term.R *= a;
+                else if constexpr (std::is_same_v<T, GaussMarkov>) term.sigma *= a;
+                else term.A *= a;
+            },
+            t);
+    return out;
+}
+
 /// The spectral lines of a model (one per sinusoid, in term order).
 inline std::vector<SpectralLine> spectral_lines(const Model& model) {
     std::vector<SpectralLine> lines;

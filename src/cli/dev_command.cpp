@@ -1,6 +1,7 @@
 // `allan dev`: the deviation of each selected column of a text series, as a table or as JSON.
 
 #include "commands.hpp"
+#include "json_output.hpp"
 #include "series_input.hpp"
 
 #include <allan/deviation.hpp>
@@ -73,19 +74,7 @@ void print_table(const DevOptions& o, const std::vector<std::string>& names, con
 void print_json(const DevOptions& o, const std::vector<std::string>& names, const std::vector<Curve>& curves) {
     nlohmann::json series = nlohmann::json::array();
     for (std::size_t s = 0; s < curves.size(); ++s) {
-        nlohmann::json points = nlohmann::json::array();
-        for (const CurvePoint& p : curves[s])
-            points.push_back({{"m", p.m},
-                              {"tau", p.tau},
-                              {"dev", p.dev()},
-                              {"avar", p.avar},
-                              {"n", p.n},
-                              {"alpha", p.alpha},
-                              {"alpha_method", to_string(p.alpha_method)},
-                              {"edf", p.edf},
-                              {"ci_lo", p.ci_lo},
-                              {"ci_hi", p.ci_hi},
-                              {"eq2_error", p.eq2_error}});
+        const nlohmann::json points = curve_points_json(curves[s]);
         series.push_back({{"name", names[s]}, {"samples", curves[s].samples}, {"gaps", curves[s].gaps},
                           {"points", points}});
     }

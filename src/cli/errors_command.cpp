@@ -1,6 +1,7 @@
 // `allan errors`: a solution file's East/North/Up errors about a reference, on a uniform time grid.
 
 #include "commands.hpp"
+#include "solution_options.hpp"
 
 #include <allan/error.hpp>
 #include <allan/io/gnss_errors.hpp>
@@ -21,12 +22,7 @@ namespace allan::cli {
 namespace {
 
 struct ErrorsOptions {
-    std::string input;
-    std::string format = "auto";
-    std::string ref;
-    std::string ref_ecef;
-    std::string ref_file;
-    std::vector<int> quality;
+    SolutionOptions solution;
     std::string output;
     bool json = false;
 };
@@ -44,7 +40,7 @@ nlohmann::json axis_json(const io::AxisStatistics& a) {
 void write_text(std::ostream& out, const ErrorsOptions& o, const io::SolutionFile& f, const io::ErrorSeries& s,
                 const io::ErrorStatistics& st) {
     char line[200];
-    out << "# allan errors: " << o.input << " (" << f.format << ", " << io::to_string(f.time_system) << ")\n";
+    out << "# allan errors: " << o.solution.input << " (" << f.format << ", " << io::to_string(f.time_system) << ")\n";
     std::snprintf(line, sizeof line, "# reference: lat %.9f deg, lon %.9f deg, h %.4f m; ECEF %.4f %.4f %.4f m\n",
                   s.reference.lat, s.reference.lon, s.reference.h, s.reference_ecef.x, s.reference_ecef.y, s.reference_ecef.z);
     out << line;
@@ -69,18 +65,10 @@ void write_text(std::ostream& out, const ErrorsOptions& o, const io::SolutionFil
 }
 
 void run_errors(const ErrorsOptions& o) {
-    const int given = !o.ref.empty() + !o.ref_ecef.empty() + !o.ref_file.empty();
-    if (given > 1) throw invalid_argument("give one of --ref, --ref-ecef and --ref-file");
-    const io::SolutionFile f = io::read_solution(o.input, o.format);
-    io::ReferenceChoice ref = io::ReferenceChoice::mean();
-    if (!o.ref.empty()) ref = io::ReferenceChoice::parse(o.ref);
-    if (!o.ref_ecef.empty()) ref = io::ReferenceChoice::parse(o.ref_ecef, true);
-    if (!o.ref_file.empty()) {
-        if (f.epochs.empty()) throw invalid_argument(o.input + ": no solution epochs");
-        ref = io::ReferenceChoice::at(io::read_reference_file(o.ref_file, f.epochs.front().time));
-    }
-    const io::ErrorSeries s = io::gnss_errors(f, ref, o.quality);
-    const io::ErrorStatistics st = io::error_statistics(s);
+    const SolutionErrors read = read_solution_errors(o.solution);
+    const io::SolutionFile& f = read.file;
+    const io::ErrorSeries& s = read.errors;
+    const io::ErrorStatistics& st = read.statistics;
 
     std::ostringstream text;
     if (o.json) {
@@ -120,13 +108,7 @@ void run_errors(const ErrorsOptions& o) {
 void add_errors_command(CLI::App& app) {
     auto o = std::make_shared<ErrorsOptions>();
     CLI::App* cmd = app.add_subcommand("errors", "East/North/Up errors of a GNSS solution file about a reference");
-    cmd->add_option("--input", o->input, "solution file: RTKLIB .pos, NMEA, PBO .pos, or a table (.gz accepted)")->required();
-    cmd->add_option("--format", o->format,
-                    "auto, rtklib, rtklib-llh, rtklib-xyz, rtklib-enu, nmea, pbo, or table:llh|xyz|enu:T,A,B,C");
-    cmd->add_option("--ref", o->ref, "reference lat,lon,h [deg,deg,m], or mean (the default)");
-    cmd->add_option("--ref-ecef", o->ref_ecef, "reference x,y,z [m] (WGS84 ECEF)");
-    cmd->add_option("--ref-file", o->ref_file, "reference from a GSI F-format or PBO .pos file");
-    cmd->add_option("--quality", o->quality, "keep only these quality values, e.g. 1,2 (default: all)")->delimiter(',');
+    add_solution_options(*cmd, o->solution);
     cmd->add_option("--output", o->output, "file to write (default: standard output)");
     cmd->add_flag("--json", o->json, "print JSON instead of the t e n u table");
     cmd->callback([o] { run_errors(*o); });

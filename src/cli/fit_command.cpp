@@ -2,6 +2,7 @@
 // for several series of one structure their repeatability (Niu et al. 2013, Tables 4–5).
 
 #include "commands.hpp"
+#include "json_output.hpp"
 #include "series_input.hpp"
 
 #include <allan/deviation.hpp>
@@ -41,28 +42,6 @@ struct Fitted {
     Curve curve;
     FitResult fit;
 };
-
-nlohmann::json fit_json(const Fitted& f) {
-    nlohmann::json terms = nlohmann::json::array();
-    std::size_t p = 0;
-    for (const Term& t : f.fit.model.terms) {
-        nlohmann::json params = nlohmann::json::object(), sd = nlohmann::json::object();
-        const std::string type = term_name(t);
-        while (p < f.fit.parameters.size() && f.fit.parameters[p].term == type && !params.contains(f.fit.parameters[p].name)) {
-            params[f.fit.parameters[p].name] = f.fit.parameters[p].value;
-            sd[f.fit.parameters[p].name] = f.fit.parameters[p].sd;
-            ++p;
-        }
-        terms.push_back({{"type", type}, {"params", params}, {"sd", sd}});
-    }
-    nlohmann::json points = nlohmann::json::array();
-    for (const CurvePoint& q : f.curve)
-        points.push_back({{"m", q.m}, {"tau", q.tau}, {"dev", q.dev()}, {"edf", q.edf},
-                          {"model_dev", std::sqrt(detail::fitting::model_avar(f.fit.model, q.m, q.tau, f.curve.tau0))}});
-    return {{"name", f.name},        {"model", to_string(f.fit.model)}, {"terms", terms},
-            {"cost", f.fit.cost},    {"points_used", f.fit.points_used}, {"uncertainty", f.fit.uncertainty},
-            {"points", points}};
-}
 
 // Mean and sample std per parameter over series of one structure; empty when the structures differ.
 std::vector<std::string> repeatability_rows(const std::vector<Fitted>& fits, nlohmann::json& json) {
@@ -114,7 +93,7 @@ void run_fit(const FitCommandOptions& o) {
     const std::vector<std::string> rows = repeatability_rows(fits, repeat);
     if (o.json) {
         nlohmann::json series = nlohmann::json::array();
-        for (const Fitted& f : fits) series.push_back(fit_json(f));
+        for (const Fitted& f : fits) series.push_back(fit_json(f.name, f.curve, f.fit));
         nlohmann::json out = {{"stat", o.stat}, {"series", series}};
         if (!repeat.empty()) out["repeatability"] = repeat;
         std::cout << out.dump() << "\n";

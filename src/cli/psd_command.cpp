@@ -1,6 +1,7 @@
 // `allan psd`: Welch PSD with frequency averaging of each series, optionally beside a model's PSD.
 
 #include "commands.hpp"
+#include "json_output.hpp"
 #include "series_input.hpp"
 
 #include <allan/error.hpp>
@@ -49,14 +50,8 @@ void run_psd(const PsdCommandOptions& o) {
         }
         auto model_psd = [&](double f) { return psd(*model, f, loaded.tau0); };
         if (o.json) {
-            nlohmann::json points = nlohmann::json::array();
-            for (const PsdPoint& q : p.points) {
-                nlohmann::json pt = {{"f", q.f}, {"psd", q.psd}, {"n", q.n}, {"ci_lo", q.ci_lo}, {"ci_hi", q.ci_hi}};
-                if (model) pt["model_psd"] = model_psd(q.f);
-                points.push_back(pt);
-            }
             series.push_back({{"name", s.name}, {"segments", p.segments}, {"skipped", p.skipped},
-                              {"segment_length", p.segment_length}, {"points", points}});
+                              {"segment_length", p.segment_length}, {"points", psd_points_json(p, model, loaded.tau0)}});
             continue;
         }
         std::printf("# series %s: %lld segments of %lld samples (%lld skipped for gaps), tau0 %g s\n", s.name.c_str(),

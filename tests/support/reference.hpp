@@ -13,6 +13,9 @@ namespace allan::test {
 
 inline std::string data_path(const std::string& name) { return std::string(ALLAN_TEST_DATA_DIR) + "/" + name; }
 
+/// A file of examples/data (the bundled sample solutions that the demo and the tests share).
+inline std::string example_data_path(const std::string& name) { return std::string(ALLAN_EXAMPLE_DATA_DIR) + "/" + name; }
+
 /// A series of one value per line.
 inline Eigen::VectorXd load_series(const std::string& name) { return io::read_text_series(data_path(name)).values[0]; }
 
