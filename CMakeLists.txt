@@ -43,6 +43,8 @@ add_library(allan_io
   src/io/rtklib_pos.cpp
   src/io/solution_reader.cpp
   src/io/text_series.cpp
+  src/report/analysis_plots.cpp
+  src/report/svg_plot.cpp
 )
 add_library(allan::io ALIAS allan_io)
 set_target_properties(allan_io PROPERTIES EXPORT_NAME io OUTPUT_NAME allan_io POSITION_INDEPENDENT_CODE ON)
@@ -57,7 +59,7 @@ if(ALLAN_BUILD_CLI)
   find_package(nlohmann_json 3.10 REQUIRED)
   add_executable(allan_cli src/cli/main.cpp src/cli/dev_command.cpp src/cli/errors_command.cpp src/cli/model_command.cpp
                            src/cli/series_input.cpp src/cli/fit_command.cpp src/cli/psd_command.cpp
-                           src/cli/json_output.cpp src/cli/solution_options.cpp)
+                           src/cli/json_output.cpp src/cli/solution_options.cpp src/cli/analyze_command.cpp)
   set_target_properties(allan_cli PROPERTIES OUTPUT_NAME allan)
   target_link_libraries(allan_cli PRIVATE allan::allan allan::io CLI11::CLI11 nlohmann_json::nlohmann_json)
   allan_target_warnings(allan_cli)
@@ -67,10 +69,12 @@ if(ALLAN_BUILD_CLI)
   # `cmake --workflow --preset demo`: the main job on the bundled data, printed while it builds.
   if(PROJECT_IS_TOP_LEVEL)
     # The same arguments run as a CTest test (tests/cli), so a broken demo fails the suite.
-    set(ALLAN_DEMO_ARGS dev --input "${PROJECT_SOURCE_DIR}/examples/data/rtklib_demo1/out.pos" --taus octave)
+    set(ALLAN_DEMO_INPUT "${PROJECT_SOURCE_DIR}/examples/data/madoca_malib_tsukuba_2024/MALIB_OSS_data_obsnav_240822-1100.pp.spp.pos")
+    set(ALLAN_DEMO_ARGS analyze --input "${ALLAN_DEMO_INPUT}"
+                        --plot "${PROJECT_BINARY_DIR}/demo_allan_deviation.svg" --psd-plot "${PROJECT_BINARY_DIR}/demo_psd.svg")
     add_custom_target(demo
       COMMAND allan_cli ${ALLAN_DEMO_ARGS}
-      COMMENT "Overlapping Allan deviation [m] of the E, N, U errors of examples/data/rtklib_demo1/out.pos (RTKLIB, 1 Hz)"
+      COMMENT "allan analyze: one hour of 1 Hz single-point positions of a static antenna (examples/data/madoca_malib_tsukuba_2024)"
       USES_TERMINAL VERBATIM)
   endif()
 endif()

@@ -35,11 +35,21 @@ allan_add_test(fit_test)
 allan_add_test(psd_test)
 allan_add_test(slopes_test)
 
+# The SVG plots (svg_plot.hpp, analysis_plots.hpp), read back by an XML parser.
+find_package(EXPAT REQUIRED)
+allan_add_test(svg_plot_test)
+target_link_libraries(svg_plot_test PRIVATE EXPAT::EXPAT)
+
 if(ALLAN_BUILD_CLI)
   allan_add_test(cli_test)
   target_link_libraries(cli_test PRIVATE nlohmann_json::nlohmann_json)
   target_compile_definitions(cli_test PRIVATE ALLAN_EXECUTABLE="$<TARGET_FILE:allan_cli>")
   add_dependencies(cli_test allan_cli)
+  # allan analyze end to end on the bundled MADOCA files, its JSON, table and plots.
+  allan_add_test(cli_analyze_test)
+  target_link_libraries(cli_analyze_test PRIVATE nlohmann_json::nlohmann_json EXPAT::EXPAT)
+  target_compile_definitions(cli_analyze_test PRIVATE ALLAN_EXECUTABLE="$<TARGET_FILE:allan_cli>")
+  add_dependencies(cli_analyze_test allan_cli)
   add_subdirectory(cli)
 endif()
 

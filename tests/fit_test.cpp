@@ -3,10 +3,13 @@
 // are not the ones the estimator was tried on while it was written (1–8).
 
 #include <allan/fit.hpp>
+#include <allan/io/gnss_errors.hpp>
+#include <allan/io/solution_reader.hpp>
 #include <allan/model_spec.hpp>
 #include <allan/variance.hpp>
 
 #include "support/matchers.hpp"
+#include "support/reference.hpp"
 
 #include <gtest/gtest.h>
 
@@ -187,6 +190,30 @@ TEST(Fit, BootstrapReportsEachReplicaInOrder) {
     ASSERT_EQ(seen.size(), 5u);
     for (int b = 0; b < 5; ++b) EXPECT_EQ(seen[static_cast<std::size_t>(b)], std::make_pair(b + 1, 5));
     for (std::size_t i = 0; i < quiet.parameters.size(); ++i) EXPECT_EQ(reported.parameters[i].sd, quiet.parameters[i].sd);
+}
+
+TEST(Fit, AutoKeepsNoTermThatContributesNothing) {
+    // Real data no model fits well (MADOCA PPP-AR with its float stretches, all epochs): once chosen, every
+    // term must carry at least 1 % of the model's Allan variance at some fitted τ; a term below that
+    // everywhere costs a parameter for nothing, and the backward pass must drop it.
+    const allan::io::ErrorSeries s = allan::io::gnss_errors(
+        allan::io::read_solution(allan::test::example_data_path("madoca_malib_tsukuba_2024/MALIB_OSS_data_obsnav_240822-1100.pp.pos")),
+        allan::io::ReferenceChoice::mean());
+    FitOptions o;
+    o.tau0 = s.grid.tau0;
+    for (const Eigen::VectorXd* axis : {&s.e, &s.n, &s.u}) {
+        const Curve c = allan::overlapping_avar(*axis, o.tau0, TauGrid::per_decade(10));
+        const FitResult r = allan::fit_auto(c, o);
+        for (const allan::Term& t : r.model.terms) {
+            double largest_share = 0;
+            for (const allan::CurvePoint& p : c) {
+                if (!(p.edf >= o.min_edf)) continue;
+                const double one = allan::detail::fitting::model_avar(Model{{t}}, p.m, p.tau, o.tau0);
+                largest_share = std::max(largest_share, one / allan::detail::fitting::model_avar(r.model, p.m, p.tau, o.tau0));
+            }
+            EXPECT_GT(largest_share, 0.01) << allan::to_string(r.model);
+        }
+    }
 }
 
 TEST(Fit, NonNegativeLeastSquaresOnSmallProblems) {

@@ -224,6 +224,16 @@ inline double fit_from(Model& model, const std::vector<Point>& points, double ta
     return std::isfinite(cost) ? cost : std::numeric_limits<double>::infinity();
 }
 
+/// The cost Σ (â − a)²/V with V = 2a²/EDF at the model's own values, without fitting.
+inline double cost_at(const Model& model, const std::vector<Point>& points, double tau0) {
+    double cost = 0;
+    for (const Point& p : points) {
+        const double a = model_avar(model, p.m, p.tau, tau0), r = (p.avar - a) / a;
+        cost += r * r * p.edf / 2;
+    }
+    return std::isfinite(cost) ? cost : std::numeric_limits<double>::infinity();
+}
+
 inline std::vector<Point> usable_points(const Curve& curve, double min_edf) {
     std::vector<Point> points;
     for (const CurvePoint& p : curve)
@@ -467,6 +477,8 @@ inline FitResult fit_auto(const Curve& curve, const FitOptions& options = {}, in
             Model candidate = current;
             candidate.terms.erase(candidate.terms.begin() + static_cast<std::ptrdiff_t>(i));
             FitResult r = df::fit_points(candidate, points, options);
+            // A negligible term leaves the others where they are: the refit can wander to a worse optimum.
+            if (const double kept = df::cost_at(candidate, points, options.tau0); kept < r.cost) r.cost = kept, r.model = candidate;
             const double c = df::criterion(r.cost, df::Residuals::count(candidate), points.size());
             selection.push_back(to_string(r.model) + "  criterion " + std::to_string(c) + " (without a term)");
             if (c < current_criterion) {

@@ -5,6 +5,9 @@
 
 namespace allan::cli {
 
+/// `allan analyze`: the whole analysis of a solution file: accuracy, Allan deviation, model, PSD, plots (issue 8).
+void add_analyze_command(CLI::App& app);
+
 /// `allan dev`: Allan-family deviations of text series (DESIGN §4).
 void add_dev_command(CLI::App& app);
 

@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -47,8 +48,14 @@ struct Fitted {
 std::vector<std::string> repeatability_rows(const std::vector<Fitted>& fits, nlohmann::json& json) {
     std::vector<std::string> rows;
     if (fits.size() < 2) return rows;
-    for (const Fitted& f : fits)
-        if (f.fit.parameters.size() != fits.front().fit.parameters.size()) return rows;
+    const auto same_structure = [&](const Fitted& f) {
+        const auto& a = f.fit.parameters;
+        const auto& b = fits.front().fit.parameters;
+        return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](const FittedParameter& x, const FittedParameter& y) {
+                   return x.term == y.term && x.name == y.name;
+               });
+    };
+    if (!std::all_of(fits.begin(), fits.end(), same_structure)) return rows;
     for (std::size_t i = 0; i < fits.front().fit.parameters.size(); ++i) {
         double sum = 0, sum2 = 0;
         for (const Fitted& f : fits) sum += f.fit.parameters[i].value;

@@ -12,6 +12,7 @@
 int main(int argc, char** argv) {
     CLI::App app{"allan: Allan-variance analysis of GNSS positioning errors and other error series"};
     app.require_subcommand(1);
+    allan::cli::add_analyze_command(app);
     allan::cli::add_dev_command(app);
     allan::cli::add_errors_command(app);
     allan::cli::add_fit_command(app);

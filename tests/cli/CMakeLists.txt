@@ -32,8 +32,9 @@ endforeach()
 add_test(NAME cli_dev_rejects_missing_file COMMAND allan_cli dev --input ${phase_dat}.missing)
 set_tests_properties(cli_dev_rejects_missing_file PROPERTIES WILL_FAIL TRUE)
 
-# The quick start's demo (CMakeLists.txt, target demo): its table of E, N, U.
+# The quick start's demo (CMakeLists.txt, target demo): the analysis of the SPP hour and its two plots.
 if(DEFINED ALLAN_DEMO_ARGS)
   add_test(NAME cli_demo COMMAND allan_cli ${ALLAN_DEMO_ARGS})
-  set_tests_properties(cli_demo PROPERTIES PASS_REGULAR_EXPRESSION "# series E: 4230 samples.*# series N:.*# series U:")
+  set_tests_properties(cli_demo PROPERTIES PASS_REGULAR_EXPRESSION
+                       "3600 epochs at 1 s.*accuracy \\[m\\].*  U .*noise model per axis.*  U     model.*Allan plot written to .*demo_allan_deviation.svg\nPSD plot written to")
 endif()

@@ -1,0 +1,299 @@
+// `allan analyze`: the paper's analysis of a static receiver's solution file end to end (Niu et al. 2013,
+// results section): E/N/U errors and their accuracy figures → overlapping Allan deviation with intervals
+// per axis → the fitted noise model per axis with uncertainties (its Table 3) → the PSD view; a table or
+// JSON, and optionally the Allan and PSD plots as SVG.
+
+#include "commands.hpp"
+#include "json_output.hpp"
+#include "progress.hpp"
+#include "solution_options.hpp"
+
+#include <allan/deviation.hpp>
+#include <allan/error.hpp>
+#include <allan/fit.hpp>
+#include <allan/model_spec.hpp>
+#include <allan/models.hpp>
+#include <allan/psd.hpp>
+#include <allan/report/analysis_plots.hpp>
+#include <allan/report/svg_plot.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace allan::cli {
+namespace {
+
+struct AnalyzeOptions {
+    SolutionOptions solution;
+    std::string model = "auto";
+    std::string taus = "per-decade:10";
+    double ci = 0.683;
+    int bootstrap = 100;
+    std::uint64_t seed = 1;
+    std::string unit = "auto";
+    std::string plot, psd_plot;
+    bool json = false;
+};
+
+struct AxisAnalysis {
+    std::string name;
+    Curve curve;     // [m]
+    FitResult fit;   // [m]
+    Psd psd;         // [m²/Hz]
+};
+
+// Millimetres for errors at the centimetre level or below (PPP, RTK, DGPS), metres above (SPP).
+struct DisplayUnit {
+    std::string name;
+    double per_metre;
+};
+
+DisplayUnit display_unit(const std::string& requested, const io::ErrorStatistics& st) {
+    constexpr double mm_level_below = 0.5;  // [m] largest axis std still shown in mm
+    const double largest_std = std::max({st.e.std, st.n.std, st.u.std});
+    const bool mm = requested == "mm" || (requested == "auto" && largest_std < mm_level_below);
+    return mm ? DisplayUnit{"mm", 1000.0} : DisplayUnit{"m", 1.0};
+}
+
+// The unit of a fitted parameter when the data are in `u` (DESIGN §2).
+std::string parameter_unit(const std::string& term, const std::string& name, const std::string& u) {
+    if (name == "tc") return "s";
+    if (term == "white") return u + "/sqrt(Hz)";
+    if (term == "rw") return u + "*sqrt(Hz)";
+    if (term == "quant") return u + "*s";
+    if (term == "ramp") return u + "/s";
+    return u;  // flicker B, gm sigma
+}
+
+Curve scaled(const Curve& c, double k) {
+    Curve out = c;
+    for (CurvePoint& p : out.points) {
+        p.avar *= k * k;
+        p.ci_lo *= k;
+        p.ci_hi *= k;
+    }
+    return out;
+}
+
+Psd scaled(const Psd& p, double k) {
+    Psd out = p;
+    for (PsdPoint& q : out.points) {
+        q.psd *= k * k;
+        q.ci_lo *= k * k;
+        q.ci_hi *= k * k;
+    }
+    return out;
+}
+
+// The stationary part of a model, whose PSD exists: a ramp (deterministic drift) has none.
+Model with_psd(const Model& m) {
+    Model out;
+    for (const Term& t : m.terms)
+        if (!std::holds_alternative<RateRamp>(t)) out.terms.push_back(t);
+    return out;
+}
+
+AxisAnalysis analyse_axis(const std::string& name, const Eigen::VectorXd& errors, double tau0, const AnalyzeOptions& o,
+                          const std::optional<Model>& start, Progress& progress) {
+    AxisAnalysis a{name, {}, {}, {}};
+    progress.update(name + ": Allan deviation");
+    a.curve = statistic_curve(Statistic::oadev, errors, tau0, TauGrid::parse(o.taus), DataKind::rate, IntervalOptions::at(o.ci));
+    FitOptions options;
+    options.tau0 = tau0;
+    options.bootstrap = o.bootstrap;
+    options.seed = o.seed;
+    options.on_bootstrap_replica = [&](int done, int all) {
+        progress.update(name + ": bootstrap " + std::to_string(done) + "/" + std::to_string(all));
+    };
+    progress.update(name + (start ? ": fitting" : ": choosing and fitting the model"));
+    a.fit = start ? fit(a.curve, *start, options) : fit_auto(a.curve, options);
+    progress.update(name + ": PSD");
+    a.psd = welch_psd(errors, tau0);
+    return a;
+}
+
+nlohmann::json axis_json(const io::AxisStatistics& s) {
+    return {{"mean", s.mean}, {"std", s.std}, {"rms", s.rms}, {"max", s.max_abs}, {"count", s.count}};
+}
+
+nlohmann::json analysis_json(const AnalyzeOptions& o, const SolutionErrors& read, const std::vector<AxisAnalysis>& axes) {
+    const io::ErrorSeries& s = read.errors;
+    const io::ErrorStatistics& st = read.statistics;
+    nlohmann::json series = nlohmann::json::array();
+    for (const AxisAnalysis& a : axes) {
+        const Model stationary = with_psd(a.fit.model);
+        series.push_back({{"name", a.name},
+                          {"samples", a.curve.samples},
+                          {"gaps", a.curve.gaps},
+                          {"points", curve_points_json(a.curve)},
+                          {"fit", fit_json(a.name, a.curve, a.fit)},
+                          {"psd",
+                           {{"segments", a.psd.segments},
+                            {"skipped", a.psd.skipped},
+                            {"segment_length", a.psd.segment_length},
+                            {"points", psd_points_json(a.psd, stationary, s.grid.tau0)}}}});
+    }
+    nlohmann::json out = {
+        {"input", o.solution.input},
+        {"format", read.file.format},
+        {"time_system", io::to_string(read.file.time_system)},
+        {"reference",
+         {{"lat", s.reference.lat}, {"lon", s.reference.lon}, {"h", s.reference.h}, {"x", s.reference_ecef.x},
+          {"y", s.reference_ecef.y}, {"z", s.reference_ecef.z}}},
+        {"tau0", s.grid.tau0},
+        {"epochs", s.epochs},
+        {"gaps", s.gaps},
+        {"filtered", s.filtered},
+        {"skipped", read.file.skipped},
+        {"unit", "m"},
+        {"stat", "oadev"},
+        {"confidence", o.ci},
+        {"summary",
+         {{"E", axis_json(st.e)}, {"N", axis_json(st.n)}, {"U", axis_json(st.u)}, {"cep50", st.cep50}, {"drms2", st.drms2}}},
+        {"series", series}};
+    if (!o.plot.empty()) out["plot"] = o.plot;
+    if (!o.psd_plot.empty()) out["psd_plot"] = o.psd_plot;
+    return out;
+}
+
+void print_accuracy(const AnalyzeOptions& o, const SolutionErrors& read, const DisplayUnit& u) {
+    const io::ErrorSeries& s = read.errors;
+    const io::ErrorStatistics& st = read.statistics;
+    const std::string ref = o.solution.ref.empty() && o.solution.ref_ecef.empty() && o.solution.ref_file.empty()
+                                ? "the mean position"
+                                : "the given reference";
+    std::printf("# allan analyze: %s (%s, %s)\n", o.solution.input.c_str(), read.file.format.c_str(),
+                io::to_string(read.file.time_system));
+    std::printf("# %lld epochs at %g s (%lld gaps, %lld filtered, %lld skipped); errors about %s:\n"
+                "#   lat %.9f deg, lon %.9f deg, h %.4f m\n",
+                static_cast<long long>(s.epochs), s.grid.tau0, static_cast<long long>(s.gaps),
+                static_cast<long long>(s.filtered), static_cast<long long>(read.file.skipped), ref.c_str(),
+                s.reference.lat, s.reference.lon, s.reference.h);
+    std::printf("\naccuracy [%s]       mean        std        rms   max|err|\n", u.name.c_str());
+    const io::AxisStatistics* stats[] = {&st.e, &st.n, &st.u};
+    const char* names[] = {"E", "N", "U"};
+    const int decimals = u.per_metre > 1 ? 1 : 4;  // 0.1 mm either way
+    for (int k = 0; k < 3; ++k)
+        std::printf("  %-12s %10.*f %10.*f %10.*f %10.*f\n", names[k], decimals, stats[k]->mean * u.per_metre, decimals,
+                    stats[k]->std * u.per_metre, decimals, stats[k]->rms * u.per_metre, decimals, stats[k]->max_abs * u.per_metre);
+    std::printf("  horizontal   CEP50 %.*f %s (median), 2DRMS %.*f %s\n", decimals, st.cep50 * u.per_metre, u.name.c_str(), decimals,
+                st.drms2 * u.per_metre, u.name.c_str());
+}
+
+// The overlapping Allan deviation at τ = 1, 2, 5 × 10^k samples, with its interval, per axis.
+void print_allan_table(const std::vector<AxisAnalysis>& axes, const DisplayUnit& u, double ci) {
+    std::printf("\nAllan deviation [%s], overlapping, %.1f %% intervals\n         tau [s]", u.name.c_str(), 100 * ci);
+    for (const AxisAnalysis& a : axes) std::printf("   %-26s", a.name.c_str());
+    std::printf("\n");
+    const Curve& first = axes.front().curve;
+    for (std::size_t i = 0; i < first.size(); ++i) {
+        std::int64_t m = first[i].m;
+        while (m % 10 == 0) m /= 10;
+        if (m != 1 && m != 2 && m != 5) continue;
+        std::printf("  %14.6g", first[i].tau);
+        for (const AxisAnalysis& a : axes) {
+            if (i >= a.curve.size() || a.curve[i].m != first[i].m) continue;  // the axes share their epochs, so their m
+            const CurvePoint& p = a.curve[i];
+            char cell[64];
+            std::snprintf(cell, sizeof cell, "%.4g [%.4g, %.4g]", p.dev() * u.per_metre, p.ci_lo * u.per_metre, p.ci_hi * u.per_metre);
+            std::printf("   %-26s", cell);
+        }
+        std::printf("\n");
+    }
+}
+
+// Niu et al. (2013) Table 3's content: each axis's terms, coefficient ± sd, in the display unit.
+void print_model_table(const std::vector<AxisAnalysis>& axes, const DisplayUnit& u) {
+    std::printf("\nnoise model per axis (fit on the overlapping Allan variance; sd: %s)\n"
+                "  axis  term     parameter          value           sd  unit\n",
+                axes.front().fit.uncertainty.c_str());
+    for (const AxisAnalysis& a : axes) {
+        for (const FittedParameter& p : a.fit.parameters) {
+            const double k = p.name == "tc" ? 1.0 : u.per_metre;
+            std::printf("  %-4s  %-7s  %-9s  %13.5g  %11.3g  %s\n", a.name.c_str(), p.term.c_str(), p.name.c_str(), p.value * k,
+                        p.sd * k, parameter_unit(p.term, p.name, u.name).c_str());
+        }
+        std::printf("  %-4s  model [m]: %s  (cost %.3g over %d points)\n", a.name.c_str(), to_string(a.fit.model).c_str(),
+                    a.fit.cost, a.fit.points_used);
+    }
+}
+
+std::string file_name(const std::string& path) { return path.substr(path.find_last_of('/') + 1); }
+
+void write_plots(const AnalyzeOptions& o, const std::vector<AxisAnalysis>& axes, double tau0, const DisplayUnit& u) {
+    if (!o.plot.empty()) {
+        std::vector<report::AxisCurve> curves;
+        for (const AxisAnalysis& a : axes) curves.push_back({a.name, scaled(a.curve, u.per_metre), scaled(a.fit.model, u.per_metre)});
+        report::write_svg(report::allan_deviation_plot(curves, tau0, u.name, "Allan deviation of the E, N, U errors: " + file_name(o.solution.input)), o.plot);
+    }
+    if (!o.psd_plot.empty()) {
+        std::vector<report::AxisPsd> psds;
+        for (const AxisAnalysis& a : axes) psds.push_back({a.name, scaled(a.psd, u.per_metre), scaled(a.fit.model, u.per_metre)});
+        report::write_svg(report::psd_plot(psds, tau0, u.name, "PSD of the E, N, U errors: " + file_name(o.solution.input)), o.psd_plot);
+    }
+}
+
+void run_analyze(const AnalyzeOptions& o) {
+    if (!(o.ci > 0 && o.ci < 1)) throw invalid_argument("--ci must lie strictly between 0 and 1, got " + std::to_string(o.ci));
+    if (o.bootstrap < 0) throw invalid_argument("--bootstrap must be >= 0, got " + std::to_string(o.bootstrap));
+    TauGrid::parse(o.taus);  // a bad grid fails before the file is read
+    const std::optional<Model> start = o.model == "auto" ? std::nullopt : std::optional<Model>(parse_model(o.model));
+
+    Progress progress("allan analyze");
+    progress.update("reading " + o.solution.input);
+    const SolutionErrors read = read_solution_errors(o.solution);
+    const double tau0 = read.errors.grid.tau0;
+    std::vector<AxisAnalysis> axes;
+    const std::pair<const char*, const Eigen::VectorXd*> series[] = {
+        {"E", &read.errors.e}, {"N", &read.errors.n}, {"U", &read.errors.u}};
+    for (const auto& [name, values] : series) {
+        try {
+            axes.push_back(analyse_axis(name, *values, tau0, o, start, progress));
+        } catch (const invalid_argument& e) {
+            throw invalid_argument(o.solution.input + ", axis " + name + ": " + e.what());
+        }
+    }
+    const DisplayUnit u = display_unit(o.unit, read.statistics);
+    progress.update("writing the plots");
+    write_plots(o, axes, tau0, u);
+    if (o.json) {
+        std::cout << analysis_json(o, read, axes).dump() << "\n";
+        return;
+    }
+    print_accuracy(o, read, u);
+    print_allan_table(axes, u, o.ci);
+    print_model_table(axes, u);
+    if (!o.plot.empty() || !o.psd_plot.empty()) std::printf("\n");
+    if (!o.plot.empty()) std::printf("Allan plot written to %s\n", o.plot.c_str());
+    if (!o.psd_plot.empty()) std::printf("PSD plot written to %s\n", o.psd_plot.c_str());
+}
+
+}  // namespace
+
+void add_analyze_command(CLI::App& app) {
+    auto o = std::make_shared<AnalyzeOptions>();
+    CLI::App* cmd = app.add_subcommand("analyze", "the whole analysis of a solution file: accuracy, Allan deviation, noise model, PSD, plots");
+    add_solution_options(*cmd, o->solution);
+    cmd->add_option("--model", o->model, "auto (choose the terms), or a SPEC whose values are starting guesses");
+    cmd->add_option("--taus", o->taus, "cluster sizes (default per-decade:10)");
+    cmd->add_option("--ci", o->ci, "confidence of the Allan intervals, in (0, 1) (default 0.683)");
+    cmd->add_option("--bootstrap", o->bootstrap, "parametric bootstrap replicas for the sd (default 100; 0: Gauss-Newton, understated)");
+    cmd->add_option("--seed", o->seed, "seed of the bootstrap series (default 1)");
+    cmd->add_option("--unit", o->unit, "unit of the table and plots: auto (mm below 0.5 m std, else m), mm or m; JSON is in m")
+        ->check(CLI::IsMember({"auto", "mm", "m"}));
+    cmd->add_option("--plot", o->plot, "write the Allan deviation plot (SVG) to this file");
+    cmd->add_option("--psd-plot", o->psd_plot, "write the PSD plot (SVG) to this file");
+    cmd->add_flag("--json", o->json, "print JSON instead of the tables");
+    cmd->callback([o] { run_analyze(*o); });
+}
+
+}  // namespace allan::cli

@@ -1,0 +1,220 @@
+// `allan analyze` on the bundled MADOCA solutions (examples/data): every axis analysed, intervals that
+// bracket their values, fits that parse, a summary equal to statistics computed here from `allan errors`,
+// plots that parse as XML with the expected curves, progress only on a terminal, one line for bad input.
+
+#include "support/command.hpp"
+#include "support/matchers.hpp"
+#include "support/reference.hpp"
+#include "support/scratch.hpp"
+#include "support/svg_dom.hpp"
+
+#include <allan/model_spec.hpp>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace allan::test;
+
+std::string madoca(const std::string& name) {
+    return "'" + example_data_path("madoca_malib_tsukuba_2024/MALIB_OSS_data_obsnav_240822-1100." + name) + "'";
+}
+const std::string kSpp = madoca("pp.spp.pos");
+const std::string kPpp = madoca("pp.pos");
+// The mean of the PPP file's Q = 1 epochs (examples/data/madoca_malib_tsukuba_2024/README.md).
+const std::string kPppReference = " --ref 36.0687420437,140.1283468910,112.6029";
+
+// The SPP analysis with both plots, run once for the tests that read it.
+class AnalyzeSpp : public testing::Test {
+protected:
+    static void SetUpTestSuite() {
+        plot_ = new std::string(scratch_path("analyze_allan.svg"));
+        psd_plot_ = new std::string(scratch_path("analyze_psd.svg"));
+        result_ = new CommandResult(
+            run_allan("analyze --input " + kSpp + " --bootstrap 20 --json --plot '" + *plot_ + "' --psd-plot '" + *psd_plot_ + "'"));
+    }
+    static void TearDownTestSuite() {
+        delete result_;
+        delete plot_;
+        delete psd_plot_;
+    }
+    static nlohmann::json json() { return nlohmann::json::parse(result_->out); }
+
+    static CommandResult* result_;
+    static std::string* plot_;
+    static std::string* psd_plot_;
+};
+CommandResult* AnalyzeSpp::result_ = nullptr;
+std::string* AnalyzeSpp::plot_ = nullptr;
+std::string* AnalyzeSpp::psd_plot_ = nullptr;
+
+TEST_F(AnalyzeSpp, EveryAxisHasIntervalsAFitAndAPsd) {
+    ASSERT_EQ(result_->status, 0) << result_->err;
+    EXPECT_EQ(result_->err, "") << "stderr is not a terminal here: no progress lines";
+    const nlohmann::json j = json();
+    EXPECT_EQ(j.at("format"), "rtklib-llh");
+    EXPECT_EQ(j.at("tau0"), 1.0);
+    EXPECT_EQ(j.at("epochs"), 3600);
+    EXPECT_EQ(j.at("gaps"), 0);
+    EXPECT_EQ(j.at("unit"), "m");
+    for (const char* key : {"input", "reference", "summary"}) EXPECT_TRUE(j.contains(key)) << key;
+    const auto& series = j.at("series");
+    ASSERT_EQ(series.size(), 3u);
+    const char* names[] = {"E", "N", "U"};
+    for (std::size_t k = 0; k < 3; ++k) {
+        const auto& s = series[k];
+        EXPECT_EQ(s.at("name"), names[k]);
+        ASSERT_GE(s.at("points").size(), 20u);
+        std::int64_t previous_m = 0;
+        for (const auto& p : s.at("points")) {
+            const double dev = p.at("dev"), lo = p.at("ci_lo"), hi = p.at("ci_hi");
+            EXPECT_GT(p.at("m").get<std::int64_t>(), previous_m);
+            previous_m = p.at("m");
+            EXPECT_TRUE(lo <= dev && dev <= hi) << names[k] << " m = " << previous_m << ": " << lo << " " << dev << " " << hi;
+            EXPECT_GT(lo, 0.0);
+        }
+        const auto& fit = s.at("fit");
+        EXPECT_FALSE(fit.at("terms").empty());
+        EXPECT_EQ(fit.at("uncertainty"), "bootstrap 20");
+        const allan::Model model = allan::parse_model(fit.at("model").get<std::string>());
+        EXPECT_EQ(model.terms.size(), fit.at("terms").size());
+        for (const auto& t : fit.at("terms"))
+            for (const auto& [name, sd] : t.at("sd").items()) {
+                EXPECT_TRUE(std::isfinite(sd.get<double>()) && sd.get<double>() > 0) << names[k] << " " << name;
+                EXPECT_GT(t.at("params").at(name).get<double>(), 0.0);
+            }
+        const auto& psd = s.at("psd");
+        EXPECT_GT(psd.at("segments").get<int>(), 0);
+        ASSERT_FALSE(psd.at("points").empty());
+        for (const auto& q : psd.at("points")) EXPECT_TRUE(q.at("ci_lo") <= q.at("psd") && q.at("psd") <= q.at("ci_hi"));
+    }
+}
+
+TEST_F(AnalyzeSpp, PointsAreThoseOfAllanDev) {
+    // DESIGN §4: the points of `analyze` are `allan dev`'s, field for field, on the same grid.
+    ASSERT_EQ(result_->status, 0) << result_->err;
+    const CommandResult dev = run_allan("dev --input " + kSpp + " --taus per-decade:10 --json");
+    ASSERT_EQ(dev.status, 0) << dev.err;
+    const auto d = nlohmann::json::parse(dev.out).at("series");
+    const auto a = json().at("series");
+    ASSERT_EQ(d.size(), a.size());
+    for (std::size_t k = 0; k < a.size(); ++k) EXPECT_EQ(a[k].at("points"), d[k].at("points")) << a[k].at("name");
+}
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+TEST_F(AnalyzeSpp, SummaryEqualsStatisticsOfTheErrorSeries) {
+    // The statistics computed here, from the E/N/U series `allan errors` prints, with the textbook
+    // definitions: sample std (n − 1), CEP50 = median horizontal error, 2DRMS = 2·√mean(e² + n²).
+    ASSERT_EQ(result_->status, 0) << result_->err;
+    const CommandResult errors = run_allan("errors --input " + kSpp + " --json");
+    ASSERT_EQ(errors.status, 0) << errors.err;
+    const auto e = nlohmann::json::parse(errors.out);
+    const auto summary = json().at("summary");
+    const char* axes[][2] = {{"E", "e"}, {"N", "n"}, {"U", "u"}};
+    for (const auto& axis : axes) {
+        const std::vector<double> v = e.at(axis[1]).get<std::vector<double>>();
+        double sum = 0, sum2 = 0, max_abs = 0;
+        for (double x : v) sum += x, sum2 += x * x, max_abs = std::max(max_abs, std::abs(x));
+        const double n = static_cast<double>(v.size()), mean = sum / n;
+        double centred = 0;
+        for (double x : v) centred += (x - mean) * (x - mean);
+        const auto& s = summary.at(axis[0]);
+        EXPECT_NEAR(s.at("mean").get<double>(), mean, 1e-12) << axis[0];
+        EXPECT_REL_NEAR(s.at("std").get<double>(), std::sqrt(centred / (n - 1)), 1e-12) << axis[0];
+        EXPECT_REL_NEAR(s.at("rms").get<double>(), std::sqrt(sum2 / n), 1e-12) << axis[0];
+        EXPECT_EQ(s.at("max").get<double>(), max_abs) << axis[0];
+    }
+    const std::vector<double> east = e.at("e").get<std::vector<double>>(), north = e.at("n").get<std::vector<double>>();
+    std::vector<double> horizontal;
+    double h2 = 0;
+    for (std::size_t i = 0; i < east.size(); ++i) {
+        horizontal.push_back(std::hypot(east[i], north[i]));
+        h2 += east[i] * east[i] + north[i] * north[i];
+    }
+    EXPECT_REL_NEAR(summary.at("cep50").get<double>(), median(horizontal), 1e-12);
+    EXPECT_REL_NEAR(summary.at("drms2").get<double>(), 2 * std::sqrt(h2 / static_cast<double>(east.size())), 1e-12);
+}
+
+TEST_F(AnalyzeSpp, PlotsParseAndHoldEachAxisItsModelAndItsTerms) {
+    ASSERT_EQ(result_->status, 0) << result_->err;
+    const auto series = json().at("series");
+    std::size_t terms = 0;
+    for (const auto& s : series) terms += s.at("fit").at("terms").size();
+
+    const Parsed allan_plot = parse_xml(slurp(*plot_));
+    ASSERT_EQ(allan_plot.error, "") << *plot_;
+    const Node& root = *allan_plot.root;
+    EXPECT_EQ(root.name, "svg");
+    EXPECT_EQ(labels_of(with_class(root, "data")), (std::vector<std::string>{"E", "N", "U"}));
+    EXPECT_EQ(with_class(root, "model").size(), 3u);
+    EXPECT_EQ(with_class(root, "component").size(), terms);
+    EXPECT_NE(root.text.find("Allan deviation"), std::string::npos);
+    EXPECT_NE(root.text.find("[m]"), std::string::npos);
+    const auto data = with_class(root, "data");
+    for (std::size_t k = 0; k < data.size() && k < series.size(); ++k)  // one marker per Allan point
+        EXPECT_EQ(elements(*data[k], "circle").size(), series[k].at("points").size()) << series[k].at("name");
+
+    const Parsed psd_plot = parse_xml(slurp(*psd_plot_));
+    ASSERT_EQ(psd_plot.error, "") << *psd_plot_;
+    EXPECT_EQ(labels_of(with_class(*psd_plot.root, "data")), (std::vector<std::string>{"E", "N", "U"}));
+    EXPECT_EQ(with_class(*psd_plot.root, "model").size(), 3u);
+    EXPECT_NE(psd_plot.root->text.find("Hz"), std::string::npos);
+}
+
+TEST(AnalyzeCli, PppTableIsInMillimetres) {
+    // PPP-AR errors are centimetre-level: the table shows mm, with every axis and its terms.
+    const CommandResult r = run_allan("analyze --input " + kPpp + kPppReference + " --quality 1 --bootstrap 0");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(r.err, "");
+    EXPECT_NE(r.out.find("accuracy [mm]"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("Allan deviation [mm]"), std::string::npos);
+    EXPECT_NE(r.out.find("CEP50"), std::string::npos);
+    for (const char* axis : {"\n  E  ", "\n  N  ", "\n  U  "}) EXPECT_NE(r.out.find(axis), std::string::npos) << axis;
+    EXPECT_NE(r.out.find("model [m]"), std::string::npos);
+}
+
+TEST(AnalyzeCli, ProgressOnlyOnATerminal) {
+    // script(1) gives the command a pseudo-terminal: then stderr shows progress; through a file it does not
+    // (AnalyzeSpp checks that stderr stays empty).
+    const std::string log = scratch_path("analyze_tty.log");
+    const std::string inner = std::string("'") + ALLAN_EXECUTABLE + "' analyze --input " + kSpp + " --bootstrap 3 >/dev/null";
+    const int status = std::system(("script -qec \"" + inner + "\" '" + log + "' >/dev/null 2>&1").c_str());
+    ASSERT_EQ(status, 0);
+    const std::string seen = slurp(log);
+    EXPECT_NE(seen.find("allan analyze: U: bootstrap 3/3"), std::string::npos) << seen;
+}
+
+void expect_one_line_failure(const std::string& args, const std::string& expected) {
+    const CommandResult r = run_allan(args);
+    EXPECT_NE(r.status, 0) << args;
+    EXPECT_EQ(r.out, "") << args;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
+    EXPECT_EQ(r.err.rfind("allan: ", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find(expected), std::string::npos) << args << ": " << r.err;
+}
+
+TEST(AnalyzeCli, BadArgumentsFailWithOneLine) {
+    expect_one_line_failure("analyze", "--input");
+    expect_one_line_failure("analyze --input /no/such/file.pos", "/no/such/file.pos");
+    expect_one_line_failure("analyze --input " + kSpp + " --model 'white(N=1) + gm(tc=5'", "column");
+    expect_one_line_failure("analyze --input " + kSpp + " --ci 1.5", "--ci");
+    expect_one_line_failure("analyze --input " + kSpp + " --taus per-decade:0", "per-decade");
+    expect_one_line_failure("analyze --input " + kSpp + " --bootstrap -1", "--bootstrap");
+    expect_one_line_failure("analyze --input " + kSpp + " --unit furlong", "--unit");
+    expect_one_line_failure("analyze --input " + kSpp + " --bootstrap 0 --plot /no/such/dir/a.svg", "/no/such/dir/a.svg");
+    expect_one_line_failure("analyze --input " + kSpp + " --ref 36.1,140.1", "ref");
+}
+
+}  // namespace
