@@ -7,3 +7,8 @@ add_executable(paper_fig5 paper_fig5.cpp)
 target_link_libraries(paper_fig5 PRIVATE allan::allan)
 allan_target_warnings(paper_fig5)
 allan_target_sanitizers(paper_fig5)
+
+add_executable(kalman_consistency kalman_consistency.cpp)
+target_link_libraries(kalman_consistency PRIVATE allan::allan)
+allan_target_warnings(kalman_consistency)
+allan_target_sanitizers(kalman_consistency)

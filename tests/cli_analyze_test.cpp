@@ -182,7 +182,7 @@ TEST(AnalyzeCli, PppTableIsInMillimetres) {
     EXPECT_NE(r.out.find("Allan deviation [mm]"), std::string::npos);
     EXPECT_NE(r.out.find("CEP50"), std::string::npos);
     for (const char* axis : {"\n  E  ", "\n  N  ", "\n  U  "}) EXPECT_NE(r.out.find(axis), std::string::npos) << axis;
-    EXPECT_NE(r.out.find("model [m]"), std::string::npos);
+    EXPECT_NE(r.out.find("model [mm]: "), std::string::npos);
 }
 
 TEST(AnalyzeCli, ProgressOnlyOnATerminal) {

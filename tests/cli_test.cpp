@@ -1,6 +1,7 @@
 // The allan command, run as a user runs it: its JSON against Stable32, its table, and one clear line on
 // stderr with a non-zero status for bad arguments and bad files.
 
+#include "support/command.hpp"
 #include "support/matchers.hpp"
 #include "support/reference.hpp"
 #include "support/scratch.hpp"
@@ -13,32 +14,12 @@
 
 #include <cstdlib>
 #include <fstream>
-#include <sstream>
 #include <string>
-#include <sys/wait.h>
+#include <vector>
 
 namespace {
 
 using namespace allan::test;
-
-struct CommandResult {
-    int status;
-    std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-    std::ifstream f(path);
-    std::stringstream s;
-    s << f.rdbuf();
-    return s.str();
-}
-
-CommandResult run_allan(const std::string& args) {
-    const std::string out = scratch_path("cli.out"), err = scratch_path("cli.err");
-    const std::string cmd = std::string("'") + ALLAN_EXECUTABLE + "' " + args + " >'" + out + "' 2>'" + err + "'";
-    const int raw = std::system(cmd.c_str());
-    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
-}
 
 TEST(CliDev, JsonMatchesStable32PhaseDat) {
     const CommandResult r = run_allan("dev --input '" + data_path("stable32/PHASE.DAT") + "' --kind phase --taus 1,2,4,8,16,32,64,128 --json");
@@ -266,6 +247,23 @@ TEST(CliFit, AutoOnASolutionFileFitsEachAxis) {
 // --- allan errors, and allan dev on solution files ---------------------------------------------------
 
 
+TEST(CliFit, NoRepeatabilityAcrossDifferentStructures) {
+    // MADOCA PPP-AR, all epochs: auto gives each axis its own structure, and a mean over "the first
+    // parameter" of a random walk and of a Gauss–Markov term would mean nothing.
+    const CommandResult r = run_allan("fit --input " + madoca("MALIB_OSS_data_obsnav_240822-1100.pp.pos") + " --json");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    std::vector<std::string> structures;
+    for (const auto& s : j.at("series")) {
+        std::string types;
+        for (const auto& t : s.at("terms")) types += t.at("type").get<std::string>() + " ";
+        structures.push_back(types);
+    }
+    ASSERT_EQ(structures.size(), 3u);
+    ASSERT_TRUE(structures[0] != structures[1] || structures[1] != structures[2]) << "the axes share a structure";
+    EXPECT_FALSE(j.contains("repeatability")) << j.at("repeatability");
+}
+
 TEST(CliErrors, RtklibBaselineJsonAboutTheMean) {
     const CommandResult r = run_allan("errors --input " + gnss("rtklib_demo1_out.pos") + " --json");
     ASSERT_EQ(r.status, 0) << r.err;
@@ -401,6 +399,56 @@ TEST(CliDev, BadFileNamesLineAndColumn) {
     const std::string file = scratch_path("bad.txt");
     std::ofstream(file) << "1.0\n2.0\n3.O\n";
     expect_one_line_failure("dev --input '" + file + "'", file + ":3:1: not a number: '3.O'");
+}
+
+// --- allan kalman ---------------------------------------------------------------------------------------
+
+TEST(CliKalman, JsonOfGaussMarkovRandomWalkAndWhite) {
+    const double dt = 0.5, tc = 175.4, sigma = 9.1e-3, K = 2e-4, N = 3.9e-3;
+    const CommandResult r = run_allan("kalman --model 'gm(tc=175.4, sigma=9.1e-3) + rw(K=2e-4) + white(N=3.9e-3)' --dt 0.5 --json");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(r.err, "");
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j.at("dt").get<double>(), dt);
+    ASSERT_EQ(j.at("states").size(), 2u);
+    EXPECT_EQ(j.at("states")[0].at("type"), "gm");
+    EXPECT_EQ(j.at("states")[0].at("tc").get<double>(), tc);
+    EXPECT_EQ(j.at("states")[0].at("sigma").get<double>(), sigma);
+    EXPECT_EQ(j.at("states")[1].at("type"), "rw");
+    EXPECT_EQ(j.at("states")[1].at("K").get<double>(), K);
+    const auto& Phi = j.at("Phi");
+    ASSERT_EQ(Phi.size(), 2u);
+    EXPECT_REL_NEAR(Phi[0][0].get<double>(), std::exp(-dt / tc), 1e-15);
+    EXPECT_EQ(Phi[0][1].get<double>(), 0.0);
+    EXPECT_EQ(Phi[1][1].get<double>(), 1.0);
+    EXPECT_REL_NEAR(j.at("Qd")[0][0].get<double>(), sigma * sigma * (1 - std::exp(-2 * dt / tc)), 1e-12);
+    EXPECT_REL_NEAR(j.at("Qd")[1][1].get<double>(), K * K * dt, 1e-15);
+    EXPECT_EQ(j.at("H"), nlohmann::json::parse("[[1.0, 1.0]]"));
+    ASSERT_EQ(j.at("R").size(), 1u);
+    EXPECT_REL_NEAR(j.at("R")[0][0].get<double>(), N * N / dt, 1e-15);
+    EXPECT_REL_NEAR(j.at("P0")[0][0].get<double>(), sigma * sigma, 1e-15);
+    EXPECT_EQ(j.at("P0")[1][1].get<double>(), 0.0);
+    EXPECT_FALSE(j.contains("band"));
+}
+
+TEST(CliKalman, FlickerBankReportsItsBand) {
+    const CommandResult r = run_allan("kalman --model 'flicker(B=1e-3)' --dt 1 --band 1,1000 --json");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j.at("band"), nlohmann::json::parse("[1.0, 1000.0]"));
+    EXPECT_LE(j.at("band_worst_error").get<double>(), 0.10);
+    EXPECT_GE(j.at("states").size(), 2u);
+    for (const auto& s : j.at("states")) EXPECT_EQ(s.at("type"), "gm");
+}
+
+TEST(CliKalman, BadArgumentsFailWithOneLine) {
+    expect_one_line_failure("kalman --model 'gm(tc=1, sigma=1)'", "--dt");
+    expect_one_line_failure("kalman --dt 1", "--model");
+    expect_one_line_failure("kalman --model 'gm(tc=1 sigma=1)' --dt 1", "column");
+    expect_one_line_failure("kalman --model 'white(N=1)' --dt 0", "dt");
+    expect_one_line_failure("kalman --model 'flicker(B=1)' --dt 1", "band");
+    expect_one_line_failure("kalman --model 'flicker(B=1)' --dt 1 --band 1,10", "two decades");
+    expect_one_line_failure("kalman --model 'flicker(B=1)' --dt 1 --band 1", "--band");
 }
 
 }  // namespace

@@ -220,11 +220,11 @@ TEST(Fit, NonNegativeLeastSquaresOnSmallProblems) {
     // min (x1 − 1)² + (x2 + 1)² + (x1 + x2 − 0.5)² with x >= 0: x2 = 0 and then x1 = 0.75.
     Eigen::MatrixXd A(3, 2);
     A << 1, 0, 0, 1, 1, 1;
-    const Eigen::VectorXd x = allan::detail::fitting::non_negative_least_squares(A, Eigen::Vector3d(1, -1, 0.5));
+    const Eigen::VectorXd x = allan::detail::non_negative_least_squares(A, Eigen::Vector3d(1, -1, 0.5));
     EXPECT_NEAR(x(0), 0.75, 1e-12);
     EXPECT_EQ(x(1), 0.0);
     // A positive unconstrained solution is returned as it is.
-    const Eigen::VectorXd y = allan::detail::fitting::non_negative_least_squares(A, Eigen::Vector3d(1, 2, 3));
+    const Eigen::VectorXd y = allan::detail::non_negative_least_squares(A, Eigen::Vector3d(1, 2, 3));
     EXPECT_NEAR(y(0), 1.0, 1e-12);
     EXPECT_NEAR(y(1), 2.0, 1e-12);
 }

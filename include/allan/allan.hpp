@@ -9,6 +9,7 @@
 #include <allan/error.hpp>
 #include <allan/fit.hpp>
 #include <allan/hadamard.hpp>
+#include <allan/kalman.hpp>
 #include <allan/model_spec.hpp>
 #include <allan/models.hpp>
 #include <allan/noise_id.hpp>

@@ -182,8 +182,12 @@ void print_accuracy(const AnalyzeOptions& o, const SolutionErrors& read, const D
     const io::AxisStatistics* stats[] = {&st.e, &st.n, &st.u};
     const char* names[] = {"E", "N", "U"};
     const int decimals = u.per_metre > 1 ? 1 : 4;  // 0.1 mm either way
+    const auto shown = [&](double metres) {  // a mean of −1e-9 m prints as 0.0000, not −0.0000
+        const double x = metres * u.per_metre;
+        return std::abs(x) < 0.5 * std::pow(10.0, -decimals) ? 0.0 : x;
+    };
     for (int k = 0; k < 3; ++k)
-        std::printf("  %-12s %10.*f %10.*f %10.*f %10.*f\n", names[k], decimals, stats[k]->mean * u.per_metre, decimals,
+        std::printf("  %-12s %10.*f %10.*f %10.*f %10.*f\n", names[k], decimals, shown(stats[k]->mean), decimals,
                     stats[k]->std * u.per_metre, decimals, stats[k]->rms * u.per_metre, decimals, stats[k]->max_abs * u.per_metre);
     std::printf("  horizontal   CEP50 %.*f %s (median), 2DRMS %.*f %s\n", decimals, st.cep50 * u.per_metre, u.name.c_str(), decimals,
                 st.drms2 * u.per_metre, u.name.c_str());
@@ -222,8 +226,10 @@ void print_model_table(const std::vector<AxisAnalysis>& axes, const DisplayUnit&
             std::printf("  %-4s  %-7s  %-9s  %13.5g  %11.3g  %s\n", a.name.c_str(), p.term.c_str(), p.name.c_str(), p.value * k,
                         p.sd * k, parameter_unit(p.term, p.name, u.name).c_str());
         }
-        std::printf("  %-4s  model [m]: %s  (cost %.3g over %d points)\n", a.name.c_str(), to_string(a.fit.model).c_str(),
-                    a.fit.cost, a.fit.points_used);
+        std::string spec;
+        for (const Term& t : scaled(a.fit.model, u.per_metre).terms) spec += (spec.empty() ? "" : " + ") + report::term_label(t);
+        std::printf("  %-4s  model [%s]: %s  (cost %.3g over %d points)\n", a.name.c_str(), u.name.c_str(), spec.c_str(), a.fit.cost,
+                    a.fit.points_used);
     }
 }
 

@@ -20,6 +20,9 @@ void add_fit_command(CLI::App& app);
 /// `allan psd`: Welch PSD with frequency averaging (issue 7; DESIGN §4).
 void add_psd_command(CLI::App& app);
 
+/// `allan kalman`: a model SPEC as Kalman-filter states, Phi, Qd, H, R, P0 at a step dt (issue 9; DESIGN §4).
+void add_kalman_command(CLI::App& app);
+
 /// `allan model`: the curve of a model SPEC, total and per term (DESIGN §4).
 void add_model_command(CLI::App& app);
 

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
     allan::cli::add_dev_command(app);
     allan::cli::add_errors_command(app);
     allan::cli::add_fit_command(app);
+    allan::cli::add_kalman_command(app);
     allan::cli::add_model_command(app);
     allan::cli::add_psd_command(app);
     allan::cli::add_simulate_command(app);

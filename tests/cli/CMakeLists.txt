@@ -38,3 +38,20 @@ if(DEFINED ALLAN_DEMO_ARGS)
   set_tests_properties(cli_demo PROPERTIES PASS_REGULAR_EXPRESSION
                        "3600 epochs at 1 s.*accuracy \\[m\\].*  U .*noise model per axis.*  U     model.*Allan plot written to .*demo_allan_deviation.svg\nPSD plot written to")
 endif()
+
+# allan kalman (issue 9): the table of the paper's Table 3 up-axis model at 1 s, Φ = e^{−1/175.4} = 0.994315…
+add_test(NAME cli_kalman_table
+         COMMAND allan_cli kalman --model "white(N=3.9e-3) + gm(tc=175.4, sigma=9.1e-3) + gm(tc=1240, sigma=9.3e-3)" --dt 1)
+set_tests_properties(cli_kalman_table PROPERTIES PASS_REGULAR_EXPRESSION
+  "2 states, R = 1\\.521000e-05.*gm +- +gm +tc=175\\.4 sigma=0\\.0091.*# Phi \\(2 x 2\\)\n +9\\.943150e-01 +0\\.000000e\\+00")
+# Each must fail on its own fault: a step that is not positive, a flicker band narrower than two decades
+# or missing, a bad SPEC, a missing --dt.
+foreach(bad IN ITEMS "white(N=1);--dt;0" "white(N=1);--dt;-1" "flicker(B=1);--dt;1;--band;1,10" "flicker(B=1);--dt;1"
+                     "white(N=1)+;--dt;1" "white(N=1)")
+  string(REPLACE "-1" "minus1" name "${bad}")
+  string(REPLACE "+" "plus" name "${name}")
+  string(REGEX REPLACE "[^A-Za-z0-9]+" "_" name "${name}")
+  list(POP_FRONT bad spec)
+  add_test(NAME cli_kalman_rejects_${name} COMMAND allan_cli kalman --model "${spec}" ${bad})
+  set_tests_properties(cli_kalman_rejects_${name} PROPERTIES WILL_FAIL TRUE)
+endforeach()
