@@ -370,6 +370,173 @@ TEST(SvgPlot, LegendSitsWhereItHidesNoData) {
     EXPECT_LE(bx + bw, m.left + m.width);
 }
 
+// ---------------------------------------------------------------------------------------------------------
+// Legend placement: inside a free corner, or in a column right of the plot area.
+
+struct Rect {
+    double x = 0, y = 0, width = 0, height = 0;
+    double right() const { return x + width; }
+    double bottom() const { return y + height; }
+};
+
+Rect legend_rect(const Node& root) {
+    const auto boxes = with_class(root, "legend-box");
+    EXPECT_EQ(boxes.size(), 1u);
+    if (boxes.empty()) return {};
+    const Node& b = *boxes.front();
+    return {b.number("x"), b.number("y"), b.number("width"), b.number("height")};
+}
+
+/// The analysis plots' legend: per axis markers with bars, a model and three terms with long labels.
+std::vector<PlotSeries> fifteen_series() {
+    std::vector<PlotSeries> out;
+    const std::vector<double> x{1, 2, 4, 8, 16, 32, 64, 128, 256, 512};
+    const char* names[] = {"E", "N", "U"};
+    for (int a = 0; a < 3; ++a) {
+        std::vector<double> y, lo, hi, model;
+        for (double t : x) {
+            const double v = (a + 1) * 0.1 / std::sqrt(t) + 0.002 * std::sqrt(t);
+            y.push_back(v), lo.push_back(0.8 * v), hi.push_back(1.25 * v), model.push_back(1.05 * v);
+        }
+        const std::string name = names[a];
+        PlotSeries d = dots(name, x, y);
+        d.y_lo = lo;
+        d.y_hi = hi;
+        out.push_back(d);
+        out.push_back(line(name + ": model", x, model));
+        for (const char* term : {": gm(tc=175.4, sigma=0.009123)", ": white(N=0.5)", ": rw(K=0.02341)"}) {
+            std::vector<double> part;
+            for (double v : model) part.push_back(0.5 * v);
+            out.push_back(line(name + term, x, part, "component"));
+        }
+    }
+    return out;
+}
+
+/// Every coordinate the legend draws, checked against a rectangle; text by its anchor and its right end
+/// estimated at 0.6 em a character (the writer's own estimate, which the column is sized from).
+void expect_legend_within(const Node& root, const Rect& r, const std::string& what) {
+    const auto legends = with_class(root, "legend");
+    ASSERT_EQ(legends.size(), 1u);
+    const Node& legend = *legends.front();
+    const double font = legend.number("font-size");
+    const auto inside = [&](double x, double y) { return x >= r.x - 0.01 && x <= r.right() + 0.01 && y >= r.y - 0.01 && y <= r.bottom() + 0.01; };
+    for (const Node* n : find_all(legend, [](const Node&) { return true; })) {
+        if (n->name == "rect") {
+            EXPECT_TRUE(inside(n->number("x"), n->number("y"))) << what;
+            EXPECT_TRUE(inside(n->number("x") + n->number("width"), n->number("y") + n->number("height"))) << what;
+        } else if (n->name == "line") {
+            EXPECT_TRUE(inside(n->number("x1"), n->number("y1")) && inside(n->number("x2"), n->number("y2"))) << what;
+        } else if (n->name == "circle") {
+            const double cx = n->number("cx"), cy = n->number("cy"), rad = n->number("r");
+            EXPECT_TRUE(inside(cx - rad, cy - rad) && inside(cx + rad, cy + rad)) << what;
+        } else if (n->name == "text") {
+            double glyphs = 0;
+            for (char c : n->text) glyphs += (static_cast<unsigned char>(c) & 0xC0u) != 0x80u;
+            EXPECT_TRUE(inside(n->number("x"), n->number("y") - font / 2)) << what << ": " << n->text;
+            EXPECT_TRUE(inside(n->number("x") + 0.6 * font * glyphs, n->number("y") + font / 2)) << what << ": " << n->text;
+        }
+    }
+}
+
+TEST(SvgPlot, ALegendOfFifteenEntriesGoesInAColumnRightOfThePlotArea) {
+    const LogLogPlot p = chart(fifteen_series());
+    const auto root = parse_svg(allan::report::to_svg(p));
+    const Mapping m = mapping_of(*root);
+    const Rect legend = legend_rect(*root);
+    EXPECT_GT(legend.x, m.left + m.width);  // wholly right of the plot area …
+    EXPECT_LE(legend.right(), 800);         // … and inside the document
+    EXPECT_GE(legend.y, 0);
+    EXPECT_LE(legend.bottom(), 600);
+    expect_legend_within(*root, legend, "800 x 600");
+    expect_legend_within(*root, {m.left + m.width, 0, 800 - m.left - m.width, 600}, "right of the plot area");
+    EXPECT_GE(m.width, 0.55 * 800 - 0.01);  // the plot area keeps 55 % of the width
+    // At 800 x 600 every entry is there, whole, and readable.
+    std::vector<std::string> labels;
+    for (const PlotSeries& s : p.series) labels.push_back(s.label);
+    EXPECT_EQ(legend_texts(*root), labels);
+    EXPECT_GE(with_class(*root, "legend").at(0)->number("font-size"), 11.0);
+    EXPECT_TRUE(with_class(*root, "legend-more").empty());
+    // The narrower plot area still maps the data: markers sit at their pixels inside it.
+    const auto circles = elements(group(*root, "data", "U"), "circle");
+    ASSERT_EQ(circles.size(), p.series[10].x.size());
+    for (std::size_t i = 0; i < circles.size(); ++i) {
+        EXPECT_NEAR(circles[i]->number("cx"), m.px(p.series[10].x[i]), kPixelTolerance) << i;
+        EXPECT_NEAR(circles[i]->number("cy"), m.py(p.series[10].y[i]), kPixelTolerance) << i;
+        EXPECT_LE(circles[i]->number("cx"), m.left + m.width + kPixelTolerance);
+    }
+}
+
+TEST(SvgPlot, AFewEntriesGoInTheColumnWhenEveryCornerWouldHideData) {
+    // A 41 x 41 grid of points, 1/20 decade apart, fills the plot area: no corner is free.
+    std::vector<double> x, y;
+    for (int i = 0; i <= 40; ++i)
+        for (int j = 0; j <= 40; ++j) x.push_back(std::pow(10.0, i / 20.0)), y.push_back(std::pow(10.0, j / 20.0));
+    const auto root = parse_svg(allan::report::to_svg(chart({dots("grid", x, y), line("diagonal", {1, 100}, {1, 100})})));
+    const Mapping m = mapping_of(*root);
+    const Rect legend = legend_rect(*root);
+    EXPECT_GT(legend.x, m.left + m.width);
+    EXPECT_LE(legend.right(), 800);
+    EXPECT_EQ(legend_texts(*root), (std::vector<std::string>{"grid", "diagonal"}));
+}
+
+TEST(SvgPlot, TwoEntriesStayInsideAFreeCornerOfAnUnnarrowedPlotArea) {
+    // Falling data leave the top-right corner free: the legend goes there, inset 10 px, as it always has.
+    const std::vector<double> x{1, 3, 10, 30, 100}, y{100, 30, 10, 3, 1};
+    const auto root = parse_svg(allan::report::to_svg(chart({dots("E", x, y), line("E: model", x, y)})));
+    const Mapping m = mapping_of(*root);
+    const Rect legend = legend_rect(*root);
+    EXPECT_NEAR(legend.right(), m.left + m.width - 10, kPixelTolerance);
+    EXPECT_NEAR(legend.y, m.top + 10, kPixelTolerance);
+    expect_legend_within(*root, {m.left, m.top, m.width, m.height}, "inside the plot area");
+    EXPECT_EQ(with_class(*root, "legend").at(0)->attr("font-size"), "12.00");
+    // The plot area is the one a chart without a legend gets.
+    PlotSeries unlabelled = dots("", x, y);
+    const Mapping bare = mapping_of(*parse_svg(allan::report::to_svg(chart({unlabelled}))));
+    EXPECT_EQ(m.width, bare.width);
+    EXPECT_EQ(m.height, bare.height);
+}
+
+TEST(SvgPlot, AtFourHundredByThreeHundredNoPartOfAFifteenEntryLegendLeavesTheDocument) {
+    LogLogPlot p = chart(fifteen_series());
+    p.width = 400;
+    p.height = 300;
+    const auto root = parse_svg(allan::report::to_svg(p));
+    EXPECT_EQ(root->attr("viewBox"), "0 0 400 300");
+    const Mapping m = mapping_of(*root);
+    const Rect legend = legend_rect(*root);
+    expect_legend_within(*root, {0, 0, 400, 300}, "viewBox");
+    expect_legend_within(*root, legend, "legend box");
+    EXPECT_GT(legend.x, m.left + m.width);
+    EXPECT_LE(legend.bottom(), m.top + m.height + kPixelTolerance);  // clear of the x axis' labels
+    EXPECT_GE(with_class(*root, "legend").at(0)->number("font-size"), 9.0);
+    // Rows that do not fit are left out for one "…" row; a shortened label ends in "…" and keeps its
+    // whole text as a tooltip.
+    const auto texts = legend_texts(*root);
+    const auto more = with_class(*root, "legend-more");
+    ASSERT_LE(more.size(), 1u);
+    EXPECT_EQ(more.empty(), texts.size() == p.series.size());
+    if (!more.empty()) {
+        EXPECT_EQ(elements(*more[0], "text").at(0)->text, "\xE2\x80\xA6");
+    }
+    ASSERT_GE(texts.size(), 10u);
+    const auto entries = with_class(*root, "legend-entry");
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+        const std::string& label = p.series[i].label;
+        const std::string shown = elements(*entries[i], "text").at(0)->text;
+        const auto titles = elements(*entries[i], "title");
+        if (shown == label) {
+            EXPECT_TRUE(titles.empty()) << label;
+            continue;
+        }
+        const std::string ellipsis = "\xE2\x80\xA6", stem = shown.substr(0, shown.size() - ellipsis.size());
+        EXPECT_EQ(shown.substr(stem.size()), ellipsis) << shown;
+        EXPECT_EQ(label.rfind(stem, 0), 0u) << shown << " is not a start of " << label;
+        ASSERT_EQ(titles.size(), 1u) << label;
+        EXPECT_EQ(titles[0]->text, label);
+    }
+}
+
 TEST(SvgPlot, LegendEntriesShowTheirSeriesStyle) {
     PlotSeries dashed = line("dashed", {1, 10}, {1, 2});
     dashed.stroke = Stroke::dashed;

@@ -11,6 +11,7 @@
 #include <initializer_list>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string_view>
 #include <utility>
 
@@ -38,7 +39,14 @@ constexpr double kMinXLabelGap = 44, kMinYLabelGap = 20;  // least spacing of de
 constexpr double kMinMinorTickDecade = 60;                // px per decade below which minor ticks are left out
 constexpr long kMinSubDecadeLabels = 3;                    // fewer 1-2-5 labels than this: every tick labelled
 constexpr double kMarkerRadius = 3, kCapHalfWidth = 3, kBarWidth = 1;
-constexpr double kLegendPad = 8, kLegendRow = 18, kLegendSample = 28, kLegendGap = 6, kLegendInset = 10;
+constexpr double kLegendPad = 8, kLegendRow = 18, kLegendSample = 28, kLegendGap = 6, kLegendInset = 10;  // at kLegendFont
+constexpr double kMinLegendFont = 9, kLegendFontStep = 0.5;  // a legend that does not fit shrinks to this, at most
+constexpr double kFitSlack = 1e-6;                           // a legend this much too large still fits (rounding)
+constexpr double kEllipsisWidth = 1.0;                       // of "…" [em], more than kGlyphWidth: it is wide
+constexpr std::size_t kMaxInsideEntries = 6;                 // more entries than this: the legend goes in a column
+constexpr double kColumnGap = 8, kColumnEdge = 6;            // column legend: from the plot area, from the right edge
+constexpr double kMinColumnBoxShare = 0.55;                  // of the document's width the column leaves the plot area
+constexpr double kMinColumnGlyphs = 4;                       // characters a column must hold at kMinLegendFont
 constexpr double kDash[2] = {4, 2.5}, kDot[2] = {1, 2};  // dash and gap, in stroke widths
 
 constexpr const char* kInk = "#222222";
@@ -46,6 +54,7 @@ constexpr const char* kGridColour = "#dddddd";
 constexpr const char* kMinus = "\xE2\x88\x92";        // U+2212, a typographic minus for exponents
 constexpr const char* kTimes = "\xC3\x97";            // U+00D7
 constexpr const char* kReplacement = "\xEF\xBF\xBD";  // U+FFFD
+constexpr const char* kEllipsis = "\xE2\x80\xA6";     // U+2026
 
 // ---------------------------------------------------------------------------------------------------------
 // Text of numbers and of XML.
@@ -460,7 +469,7 @@ void write_series(Document& doc, const PlotSeries& s, const std::string& colour,
 }
 
 // ---------------------------------------------------------------------------------------------------------
-// Legend.
+// Legend: inside a corner of the plot area where it hides nothing, else in a column right of it.
 
 struct LegendEntry {
     const PlotSeries* series;
@@ -468,7 +477,75 @@ struct LegendEntry {
     bool bars;
 };
 
-/// Pixels the legend would hide in each corner: every vertex, marker and bar end of every series.
+/// Sizes of a legend drawn at one font size: pad, row, sample and gap scale with the font.
+struct LegendStyle {
+    double font = kLegendFont, pad = kLegendPad, row = kLegendRow, sample = kLegendSample, gap = kLegendGap;
+    double fixed_width() const { return 2 * pad + sample + gap; }  // all but the text
+};
+
+LegendStyle legend_style(double font) {
+    const double s = font / kLegendFont;
+    return {font, kLegendPad * s, kLegendRow * s, kLegendSample * s, kLegendGap * s};
+}
+
+double text_width(std::string_view s, double font) { return glyphs(s) * kGlyphWidth * font; }
+
+/// `s` cut after whole characters, trailing spaces dropped, with "…" appended, so that its estimated width
+/// stays within `max_px` (one character at least).
+std::string shorten(const std::string& s, double max_px, double font) {
+    if (text_width(s, font) <= max_px) return s;
+    const auto keep = static_cast<std::size_t>(std::max(1.0, std::floor((max_px - kEllipsisWidth * font) / (kGlyphWidth * font))));
+    std::size_t end = 0;
+    for (std::size_t n = 0; end < s.size(); ++end)
+        if ((static_cast<unsigned char>(s[end]) & 0xC0u) != 0x80u && n++ == keep) break;
+    while (end > 1 && s[end - 1] == ' ') --end;
+    return s.substr(0, end) + kEllipsis;
+}
+
+/// What a legend shows and its size: the first `texts.size()` entries (labels shortened where marked),
+/// then a "…" row when `more`.
+struct LegendLayout {
+    LegendStyle style;
+    std::vector<std::string> texts;
+    std::vector<bool> shortened;
+    bool more = false;
+    double width = 0, height = 0;
+};
+
+LegendLayout layout_of(const std::vector<LegendEntry>& entries, const LegendStyle& style, std::size_t shown, double max_text) {
+    LegendLayout l;
+    l.style = style;
+    l.more = shown < entries.size();
+    double text = l.more ? text_width(kEllipsis, style.font) : 0;
+    for (std::size_t i = 0; i < shown; ++i) {
+        const std::string& label = entries[i].series->label;
+        l.texts.push_back(shorten(label, max_text, style.font));
+        l.shortened.push_back(l.texts.back() != label);
+        text = std::max(text, text_width(l.texts.back(), style.font));
+    }
+    l.width = style.fixed_width() + text;
+    l.height = 2 * style.pad + style.row * static_cast<double>(shown + (l.more ? 1 : 0));
+    return l;
+}
+
+/// The legend at the largest font in [kMinLegendFont, kLegendFont] at which it fits `max_width` x `max_height`
+/// whole; failing that, at kMinLegendFont with its labels shortened to the width and as many rows as fit
+/// the height, the last of them "…".
+LegendLayout fit_legend(const std::vector<LegendEntry>& entries, double max_width, double max_height) {
+    const double n = static_cast<double>(entries.size());
+    for (double font = kLegendFont; font >= kMinLegendFont; font -= kLegendFontStep) {
+        const LegendStyle st = legend_style(font);
+        double text = 0;
+        for (const LegendEntry& e : entries) text = std::max(text, text_width(e.series->label, font));
+        if (st.fixed_width() + text <= max_width + kFitSlack && 2 * st.pad + st.row * n <= max_height + kFitSlack)
+            return layout_of(entries, st, entries.size(), std::numeric_limits<double>::infinity());
+    }
+    const LegendStyle st = legend_style(kMinLegendFont);
+    const auto rows = static_cast<std::size_t>(std::max(1.0, std::floor((max_height - 2 * st.pad) / st.row)));
+    return layout_of(entries, st, rows >= entries.size() ? entries.size() : rows - 1, max_width - st.fixed_width());
+}
+
+/// Points the legend would hide: every vertex, marker and bar end of every series.
 int hidden_points(const Box& legend, const std::vector<Shape>& shapes) {
     int n = 0;
     for (const Shape& shape : shapes) {
@@ -480,54 +557,89 @@ int hidden_points(const Box& legend, const std::vector<Shape>& shapes) {
     return n;
 }
 
-/// The corner of the plot area (top-right first) where the legend hides the fewest points.
-Box place_legend(double width, double height, const Frame& f, const std::vector<Shape>& shapes) {
+struct Corner {
+    Box box;
+    int hidden;
+};
+
+/// The corner of the plot area (top-right first) where the legend hides the fewest points; kept inside the
+/// document where the legend is wider or taller than the plot area.
+Corner best_corner(double width, double height, const Frame& f, const std::vector<Shape>& shapes) {
     const double left = f.box.x + kLegendInset, right = f.box.x + f.box.width - kLegendInset - width;
     const double top = f.box.y + kLegendInset, bottom = f.box.y + f.box.height - kLegendInset - height;
     const std::array<Box, 4> corners{{{right, top, width, height}, {left, top, width, height},
                                       {right, bottom, width, height}, {left, bottom, width, height}}};
-    const Box* best = &corners[0];
-    int fewest = std::numeric_limits<int>::max();
+    Corner best{corners[0], std::numeric_limits<int>::max()};
     for (const Box& b : corners) {
         const int n = hidden_points(b, shapes);
-        if (n < fewest) fewest = n, best = &b;
+        if (n < best.hidden) best = {b, n};
     }
-    return *best;
+    best.box.x = std::max(0.0, std::min(best.box.x, f.width - width));
+    best.box.y = std::max(0.0, std::min(best.box.y, f.height - height));
+    return best;
 }
 
-void write_legend_sample(Document& doc, const LegendEntry& e, double x, double y) {
+struct Legend {
+    LegendLayout layout;
+    Box box;
+};
+
+/// Where the legend goes. Inside the plot area when it has at most kMaxInsideEntries and a corner where it
+/// hides no point; else in a column right of the plot area, which narrows (to no less than kMinColumnBoxShare
+/// of the document's width) and so changes `f` and `shapes`. Where even that leaves no room for a legend of
+/// a few characters, in the corner that hides the fewest points.
+Legend place_legend(const std::vector<LegendEntry>& entries, const LogLogPlot& plot, Frame& f, std::vector<Shape>& shapes) {
+    const LegendLayout inside = fit_legend(entries, f.box.width - 2 * kLegendInset, f.box.height - 2 * kLegendInset);
+    const Corner corner = best_corner(inside.width, inside.height, f, shapes);
+    if (entries.size() <= kMaxInsideEntries && corner.hidden == 0) return {inside, corner.box};
+    const double max_width = f.width - kColumnEdge - kColumnGap - f.box.x - kMinColumnBoxShare * f.width;
+    const LegendStyle smallest = legend_style(kMinLegendFont);
+    if (max_width < smallest.fixed_width() + kMinColumnGlyphs * kGlyphWidth * kMinLegendFont) return {inside, corner.box};
+    const LegendLayout column = fit_legend(entries, max_width, f.box.height);
+    f.box.width = std::min(f.box.width, f.width - kColumnEdge - column.width - kColumnGap - f.box.x);
+    for (std::size_t i = 0; i < plot.series.size(); ++i) shapes[i] = shape_of(plot.series[i], f);
+    return {column, {f.box.x + f.box.width + kColumnGap, f.box.y, column.width, column.height}};
+}
+
+void write_legend_sample(Document& doc, const LegendEntry& e, const LegendStyle& st, double x, double y) {
     const PlotSeries& s = *e.series;
-    const double mid = x + kLegendSample / 2;
+    const double mid = x + st.sample / 2;
     if (!s.markers) {
-        doc.empty("line", {{"x1", px(x)}, {"y1", px(y)}, {"x2", px(x + kLegendSample)}, {"y2", px(y)}, {"stroke", e.colour},
+        doc.empty("line", {{"x1", px(x)}, {"y1", px(y)}, {"x2", px(x + st.sample)}, {"y2", px(y)}, {"stroke", e.colour},
                            {"stroke-width", px(s.width)}, {"stroke-dasharray", dash_array(s)}});
         return;
     }
     if (e.bars)
-        doc.empty("path", {{"d", bar_path({mid, y + kLegendRow * 0.35, y - kLegendRow * 0.35})}, {"stroke", e.colour},
+        doc.empty("path", {{"d", bar_path({mid, y + st.row * 0.35, y - st.row * 0.35})}, {"stroke", e.colour},
                            {"stroke-width", px(kBarWidth)}, {"fill", "none"}});
     doc.empty("circle", {{"cx", px(mid)}, {"cy", px(y)}, {"r", px(kMarkerRadius)}, {"fill", e.colour}});
 }
 
-void write_legend(Document& doc, const std::vector<LegendEntry>& entries, const Frame& f, const std::vector<Shape>& shapes) {
-    if (entries.empty()) return;
-    double text = 0;
-    for (const LegendEntry& e : entries) text = std::max(text, glyphs(e.series->label) * kGlyphWidth * kLegendFont);
-    const double width = 2 * kLegendPad + kLegendSample + kLegendGap + text;
-    const double height = 2 * kLegendPad + kLegendRow * static_cast<double>(entries.size());
-    const Box box = place_legend(width, height, f, shapes);
-    doc.open("g", {{"class", "legend"}, {"font-size", px(kLegendFont)}});
-    doc.empty("rect", {{"class", "legend-box"}, {"x", px(box.x)}, {"y", px(box.y)}, {"width", px(width)}, {"height", px(height)},
-                       {"fill", "#ffffff"}, {"fill-opacity", "0.85"}, {"stroke", "#999999"}, {"stroke-width", "1"}});
-    double y = box.y + kLegendPad + kLegendRow / 2;
-    for (const LegendEntry& e : entries) {
+void write_legend(Document& doc, const std::vector<LegendEntry>& entries, const Legend& legend) {
+    const LegendLayout& l = legend.layout;
+    const LegendStyle& st = l.style;
+    const Box& box = legend.box;
+    doc.open("g", {{"class", "legend"}, {"font-size", px(st.font)}});
+    doc.empty("rect", {{"class", "legend-box"}, {"x", px(box.x)}, {"y", px(box.y)}, {"width", px(box.width)},
+                       {"height", px(box.height)}, {"fill", "#ffffff"}, {"fill-opacity", "0.85"}, {"stroke", "#999999"},
+                       {"stroke-width", "1"}});
+    const double text_x = box.x + st.pad + st.sample + st.gap;
+    double y = box.y + st.pad + st.row / 2;
+    for (std::size_t i = 0; i < l.texts.size(); ++i) {
         doc.open("g", {{"class", "legend-entry"}});
-        write_legend_sample(doc, e, box.x + kLegendPad, y);
-        doc.with_markup("text", {{"x", px(box.x + kLegendPad + kLegendSample + kLegendGap)}, {"y", px(y)}, {"dy", "0.35em"},
-                                 {"fill", kInk}},
-                        xml_escape(e.series->label));
+        if (l.shortened[i]) doc.with_markup("title", {}, xml_escape(entries[i].series->label));  // the whole label, as a tooltip
+        write_legend_sample(doc, entries[i], st, box.x + st.pad, y);
+        doc.with_markup("text", {{"x", px(text_x)}, {"y", px(y)}, {"dy", "0.35em"}, {"fill", kInk}}, xml_escape(l.texts[i]));
         doc.close("g");
-        y += kLegendRow;
+        y += st.row;
+    }
+    if (l.more) {
+        std::string omitted;
+        for (std::size_t i = l.texts.size(); i < entries.size(); ++i) omitted += (omitted.empty() ? "" : "\n") + entries[i].series->label;
+        doc.open("g", {{"class", "legend-more"}});
+        doc.with_markup("title", {}, xml_escape(omitted));
+        doc.with_markup("text", {{"x", px(text_x)}, {"y", px(y)}, {"dy", "0.35em"}, {"fill", kInk}}, kEllipsis);
+        doc.close("g");
     }
     doc.close("g");
 }
@@ -564,7 +676,7 @@ const std::string& palette_colour(std::size_t i) {
 
 std::string to_svg(const LogLogPlot& plot) {
     check(plot);
-    const Frame f = frame_of(plot);
+    Frame f = frame_of(plot);
     std::vector<Shape> shapes;
     std::vector<LegendEntry> legend;
     for (std::size_t i = 0; i < plot.series.size(); ++i) {
@@ -572,6 +684,7 @@ std::string to_svg(const LogLogPlot& plot) {
         shapes.push_back(shape_of(s, f));
         if (!s.label.empty() && !shapes.back().empty()) legend.push_back({&s, colour_of(s, i), !shapes.back().bars.empty()});
     }
+    const std::optional<Legend> placed = legend.empty() ? std::nullopt : std::optional<Legend>(place_legend(legend, plot, f, shapes));
     const std::vector<Tick> xt = ticks_of(f.x, f.box.width, kMinXLabelGap), yt = ticks_of(f.y, f.box.height, kMinYLabelGap);
     Document doc;
     write_header(doc, plot);
@@ -582,7 +695,7 @@ std::string to_svg(const LogLogPlot& plot) {
     doc.with_markup("text", {{"class", "title"}, {"x", px(f.width / 2)}, {"y", px(f.margins.top * 0.6)}, {"text-anchor", "middle"},
                              {"font-size", px(kTitleFont)}, {"font-weight", "bold"}, {"fill", kInk}},
                     xml_escape(plot.title));
-    write_legend(doc, legend, f, shapes);
+    if (placed) write_legend(doc, legend, *placed);
     doc.close("svg");
     return doc.take();
 }

@@ -16,8 +16,14 @@
 ///  - per drawn series, inside the plot area, `<g class="CSS_CLASS" data-label="LABEL">` holding one
 ///    `<polyline>` per unbroken run of points (not for a markers series), one `<circle>` per point
 ///    (markers only) and one `<path class="bar">` per interval bar;
-///  - a legend `<g class="legend">` with a `<rect class="legend-box">` and one `<g class="legend-entry">`
-///    per labelled series, in the corner of the plot area that hides the fewest points;
+///  - a legend `<g class="legend" font-size="F">` with a `<rect class="legend-box">` and one
+///    `<g class="legend-entry">` per labelled series shown. At most 6 entries go in a corner of the plot
+///    area where they hide no point (vertex, marker or bar end), top-right first. Otherwise the legend is a
+///    column right of the plot area, which narrows for it (data-width says by how much) but keeps 55 % of
+///    the document's width; where that leaves too little room (documents under about 330 px wide), the
+///    corner hiding the fewest points. A legend too large for its place shrinks from 12 px to 9 px; if that
+///    is not enough its labels are cut with "…" (the whole label a `<title>` of its entry) and the rows
+///    that do not fit are replaced by one `<g class="legend-more">` row "…";
 ///  - all text XML-escaped, invalid UTF-8 and control characters replaced by U+FFFD; every number finite.
 /// A value is drawable when it is finite and in [1e-300, 1e300] (log axes: zero and negatives are not).
 
