@@ -185,15 +185,24 @@ TEST(AnalyzeCli, PppTableIsInMillimetres) {
     EXPECT_NE(r.out.find("model [mm]: "), std::string::npos);
 }
 
-TEST(AnalyzeCli, ProgressOnlyOnATerminal) {
-    // script(1) gives the command a pseudo-terminal: then stderr shows progress; through a file it does not
-    // (AnalyzeSpp checks that stderr stays empty).
-    const std::string log = scratch_path("analyze_tty.log");
-    const std::string inner = std::string("'") + ALLAN_EXECUTABLE + "' analyze --input " + kSpp + " --bootstrap 3 >/dev/null";
+// What the command writes to a pseudo-terminal (script(1)) as its stderr, stdout discarded.
+std::string stderr_on_a_terminal(const std::string& args) {
+    const std::string log = scratch_path("tty.log");
+    const std::string inner = std::string("'") + ALLAN_EXECUTABLE + "' " + args + " >/dev/null";
     const int status = std::system(("script -qec \"" + inner + "\" '" + log + "' >/dev/null 2>&1").c_str());
-    ASSERT_EQ(status, 0);
-    const std::string seen = slurp(log);
-    EXPECT_NE(seen.find("allan analyze: U: bootstrap 3/3"), std::string::npos) << seen;
+    EXPECT_EQ(status, 0) << args;
+    return slurp(log);
+}
+
+TEST(AnalyzeCli, ProgressOnlyOnATerminal) {
+    // On a terminal stderr shows progress, erased at the end; through a file it shows nothing (AnalyzeSpp
+    // checks that its stderr stays empty).
+    const std::string analyze = stderr_on_a_terminal("analyze --input " + kSpp + " --bootstrap 3");
+    EXPECT_NE(analyze.find("allan analyze: U: bootstrap 3/3"), std::string::npos) << analyze;
+    // Each update starts by erasing the line; an erase after the last one is the final clear.
+    EXPECT_NE(analyze.find("\r\033[K", analyze.rfind("allan analyze:")), std::string::npos) << "the last line is erased";
+    const std::string fit = stderr_on_a_terminal("fit --input " + kSpp + " --model 'gm(tc=8, sigma=0.1) + rw(K=0.02)' --bootstrap 2");
+    EXPECT_NE(fit.find("allan fit: U: bootstrap 2/2"), std::string::npos) << fit;
 }
 
 void expect_one_line_failure(const std::string& args, const std::string& expected) {

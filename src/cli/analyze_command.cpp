@@ -271,6 +271,7 @@ void run_analyze(const AnalyzeOptions& o) {
     const DisplayUnit u = display_unit(o.unit, read.statistics);
     progress.update("writing the plots");
     write_plots(o, axes, tau0, u);
+    progress.clear();
     if (o.json) {
         std::cout << analysis_json(o, read, axes).dump() << "\n";
         return;

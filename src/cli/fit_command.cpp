@@ -3,6 +3,7 @@
 
 #include "commands.hpp"
 #include "json_output.hpp"
+#include "progress.hpp"
 #include "series_input.hpp"
 
 #include <allan/deviation.hpp>
@@ -78,6 +79,7 @@ void run_fit(const FitCommandOptions& o) {
     const Model start = automatic ? Model{} : parse_model(o.model);
     const TauGrid grid = TauGrid::parse(o.taus);
     std::vector<Fitted> fits;
+    Progress progress("allan fit");
     for (const std::string& input : o.inputs) {
         const LoadedSeries loaded = load_series({input, o.columns, o.tau0, o.tau0_given, o.columns_given, o.kind_given});
         const DataKind kind = !loaded.from_solution && o.kind == "phase" ? DataKind::phase : DataKind::rate;
@@ -89,6 +91,10 @@ void run_fit(const FitCommandOptions& o) {
                 options.tau0 = kind == DataKind::rate ? loaded.tau0 : 0.0;
                 options.bootstrap = o.bootstrap;
                 options.seed = o.seed;
+                options.on_bootstrap_replica = [&](int done, int all) {
+                    progress.update(name + ": bootstrap " + std::to_string(done) + "/" + std::to_string(all));
+                };
+                progress.update(name + ": fitting");
                 f.fit = automatic ? fit_auto(f.curve, options) : fit(f.curve, start, options);
                 fits.push_back(std::move(f));
             } catch (const invalid_argument& e) {
@@ -96,6 +102,7 @@ void run_fit(const FitCommandOptions& o) {
             }
         }
     }
+    progress.clear();
     nlohmann::json repeat = nlohmann::json::array();
     const std::vector<std::string> rows = repeatability_rows(fits, repeat);
     if (o.json) {

@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <string>
+#include <utility>
 
 namespace allan::cli {
 
@@ -14,9 +15,7 @@ public:
     explicit Progress(std::string command) : command_(std::move(command)), shown_(isatty(STDERR_FILENO) == 1) {}
     Progress(const Progress&) = delete;
     Progress& operator=(const Progress&) = delete;
-    ~Progress() {
-        if (shown_ && written_) std::fprintf(stderr, "\r\033[K");
-    }
+    ~Progress() { clear(); }
 
     /// Replaces the line with "COMMAND: WHAT".
     void update(const std::string& what) {
@@ -24,6 +23,12 @@ public:
         std::fprintf(stderr, "\r\033[K%s: %s", command_.c_str(), what.c_str());
         std::fflush(stderr);
         written_ = true;
+    }
+
+    /// Erases the line; call it before printing results, so they don't start after the progress text.
+    void clear() {
+        if (shown_ && written_) std::fprintf(stderr, "\r\033[K");
+        written_ = false;
     }
 
 private:
