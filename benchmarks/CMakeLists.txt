@@ -11,3 +11,7 @@ allan_target_warnings(simulate_benchmark)
 add_executable(fit_benchmark fit_benchmark.cpp)
 target_link_libraries(fit_benchmark PRIVATE allan::allan benchmark::benchmark)
 allan_target_warnings(fit_benchmark)
+
+add_executable(psd_benchmark psd_benchmark.cpp)
+target_link_libraries(psd_benchmark PRIVATE allan::allan benchmark::benchmark)
+allan_target_warnings(psd_benchmark)
