@@ -1,11 +1,14 @@
 // The consumer contract of DESIGN §5, compiled against the installed headers and library.
-// Usage: consumer PHASE.DAT — prints OADEV of PHASE.DAT at m = 1 and exits 0 if it is Stable32's 0.29223.
+// Usage: consumer PHASE.DAT — prints OADEV of PHASE.DAT at m = 1 and exits 0 if it is Stable32's 0.29223,
+// the installed Kalman export gives Φ = e^{−dt/Tc} for a GM term, and the installed SVG writer writes a plot.
 
 #include <allan/allan.hpp>
 #include <allan/io/text_series.hpp>
+#include <allan/report/svg_plot.hpp>
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 int main(int argc, char** argv) {
     if (argc != 2) return 2;
@@ -18,5 +21,15 @@ int main(int argc, char** argv) {
     const Eigen::VectorXd phase = allan::io::read_text_series(argv[1]).values[0];
     allan::Curve x = allan::overlapping_avar(phase, 1.0, allan::TauGrid::octave(), allan::DataKind::phase);
     std::printf("oadev(1) = %.5e over %lld terms; %zu adev points\n", x[0].dev(), static_cast<long long>(x[0].n), d.size());
-    return std::abs(x[0].dev() - 2.9223e-01) < 1e-5 && x[0].n == 999 ? 0 : 1;
+    const allan::StateSpaceModel ss = allan::to_state_space(allan::Model{{allan::GaussMarkov::from_sigma(100.0, 1.0)}}, 1.0);
+    allan::report::PlotSeries oadev;
+    oadev.label = "OADEV";
+    oadev.markers = true;
+    oadev.x = {1, 2, 4};
+    oadev.y = {1, 0.7, 0.5};
+    allan::report::LogLogPlot plot;
+    plot.series.push_back(oadev);
+    const std::string svg = allan::report::to_svg(plot);
+    const bool exported = std::abs(ss.Phi(0, 0) - std::exp(-0.01)) < 1e-15 && svg.find("<svg") != std::string::npos;
+    return std::abs(x[0].dev() - 2.9223e-01) < 1e-5 && x[0].n == 999 && exported ? 0 : 1;
 }
