@@ -139,6 +139,13 @@ TEST(CliModel, JsonGivesTheClosedFormsPerTerm) {
     }
 }
 
+TEST(CliModel, DiscreteFlickerIsTheSimulatorsProcess) {
+    // m = 1 of Kasdin & Walter's sampled flicker: σ² = 2B²/π exactly (∫₀^{π/2} sin x dx = 1).
+    const CommandResult r = run_allan("model --model 'flicker(B=2)' --discrete --tau0 1 --taus 1 --json");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_REL_NEAR(nlohmann::json::parse(r.out).at("points")[0].at("avar").get<double>(), 8.0 / 3.141592653589793, 1e-9);
+}
+
 TEST(CliModel, DiscreteRandomWalkAtTheSampleInterval) {
     // Sampled random walk: AVAR = K²τ0(2m² + 1)/(6m) (DESIGN §3); at m = 1, K²τ0/2 rather than K²τ0/3.
     const CommandResult r = run_allan("model --model 'rw(K=0.3)' --tau0 2 --discrete --taus 1 --json");
@@ -386,7 +393,6 @@ TEST(CliDev, BadArgumentsFailWithOneLine) {
     expect_one_line_failure("fit --input " + phase + " --bootstrap -1", "--bootstrap");
     expect_one_line_failure("psd --input " + phase + " --segment 4", "segment");
     expect_one_line_failure("model --model 'white(N=1) + gm(tc 5, sigma=2)'", "column 20");
-    expect_one_line_failure("model --model 'flicker(B=1)' --discrete --tau0 1", "flicker");
     expect_one_line_failure("model --model 'white(N=1)' --discrete", "--tau0");
     expect_one_line_failure("simulate --model 'white(N=1)' --tau0 1 --n 0 --seed 1", "count");
     expect_one_line_failure("simulate --model 'white(N=1)' --tau0 -1 --n 5 --seed 1", "tau0");

@@ -124,24 +124,6 @@ TEST(Fit, MedianNearTheTruthAndBootstrapSdHonest) {
     EXPECT_LT(covered_naive, covered) << "Gauss-Newton covered " << covered_naive << ", bootstrap " << covered;
 }
 
-TEST(Fit, SampledFlickerCurveHasItsClosedFormsAndFollowsTheSimulator) {
-    // m = 1: ∫₀^{π/2} sin x dx = 1, so σ² = 2B²/π exactly; large m: the continuous plateau 2B²ln2/π.
-    const double B = 0.7, pi = 3.141592653589793;
-    EXPECT_REL_NEAR(allan::detail::fitting::kasdin_flicker_avar(B, 1), 2 * B * B / pi, 1e-9);
-    EXPECT_REL_NEAR(allan::detail::fitting::kasdin_flicker_avar(B, 200), 2 * B * B * std::log(2.0) / pi, 1e-4);
-    // Against the simulator: the mean OADEV² at m = 1, 2, 4 over 10 series of 1e5 samples, within 3 % (the
-    // standard error of that mean is under 0.5 % at these m).
-    for (std::int64_t m : {1, 2, 4}) {
-        double mean = 0;
-        for (std::uint64_t seed = 1; seed <= 10; ++seed)
-            mean += allan::overlapping_avar(allan::simulate(allan::FlickerNoise::from_coefficient(B), 1.0, 100000, 500 + seed), 1.0,
-                                            TauGrid::explicit_list({m}), allan::DataKind::rate, allan::IntervalOptions::none())[0]
-                        .avar /
-                    10;
-        EXPECT_REL_NEAR(mean, allan::detail::fitting::kasdin_flicker_avar(B, m), 0.03) << "m = " << m;
-    }
-}
-
 TEST(Fit, PppTable7StructureFlickerPlusGaussMarkov) {
     // Paper Table 7, U axis: flicker B = 4.9 mm, GM 130.5 s / 16.4 mm; one day at 1 Hz, 8 seeds.
     const Model truth = allan::parse_model("flicker(B=4.9e-3) + gm(tc=130.5, sigma=16.4e-3)");

@@ -3,6 +3,8 @@
 // double, a brute-force covariance of cluster means, the published GM peak, and the limits.
 
 #include <allan/models.hpp>
+#include <allan/simulate.hpp>
+#include <allan/variance.hpp>
 
 #include "support/matchers.hpp"
 
@@ -265,24 +267,38 @@ TEST(ModelsDiscrete, RampFromItsClusterMeans) {
     }
 }
 
-TEST(ModelsDiscrete, FlickerHasNoneAndSaysSo) {
-    const FlickerNoise b{1.0};
-    EXPECT_FALSE(allan::has_discrete_avar(b));
-    EXPECT_TRUE(allan::has_discrete_avar(WhiteNoise{1.0}));
-    try {
-        (void)allan::avar_discrete(b, 4, 1.0);
-        FAIL() << "flicker avar_discrete did not throw";
-    } catch (const allan::invalid_argument& e) {
-        EXPECT_NE(std::string(e.what()).find("continuous"), std::string::npos) << e.what();
+TEST(ModelsDiscrete, FlickerIsTheKasdinWalterProcess) {
+    // m = 1: ∫₀^{π/2} sin x dx = 1, so σ² = 2B²/π exactly; large m: the continuous plateau 2B²ln2/π.
+    const double B = 0.7;
+    EXPECT_REL_NEAR(allan::avar_discrete(FlickerNoise{B}, 1, 1.0), 2 * B * B / pi, 1e-9);
+    EXPECT_REL_NEAR(allan::avar_discrete(FlickerNoise{B}, 200, 1.0), 2 * B * B * std::log(2.0) / pi, 1e-4);
+    EXPECT_TRUE(allan::has_discrete_avar(FlickerNoise{B}));
+    // Against the sampled-series Allan integral of Kasdin & Walter's PSD B²τ0/sin(πfτ0), written in f and
+    // integrated adaptively (Gauss–Kronrod), at τ0 = 0.5 s.
+    const double tau0 = 0.5;
+    for (std::int64_t m : {2, 3, 17, 100}) {
+        const double md = static_cast<double>(m);
+        const auto integrand = [&](double f) {
+            const double s1 = std::sin(pi * f * tau0), sm = std::sin(pi * f * md * tau0);
+            return f > 0 ? B * B * tau0 / s1 * 2 * std::pow(sm, 4) / (md * md * s1 * s1) : 0.0;
+        };
+        const double expected = boost::math::quadrature::gauss_kronrod<double, 61>::integrate(integrand, 0.0, 0.5 / tau0, 20, 1e-13);
+        EXPECT_REL_NEAR(allan::avar_discrete(FlickerNoise{B}, m, tau0), expected, 1e-7) << "m = " << m;
     }
-    const Model with_flicker{{WhiteNoise{1.0}, FlickerNoise{1.0}}};
-    EXPECT_FALSE(allan::has_discrete_avar(with_flicker));
-    try {
-        (void)allan::avar_discrete(with_flicker, 4, 1.0);
-        FAIL() << "model avar_discrete did not throw";
-    } catch (const allan::invalid_argument& e) {
-        EXPECT_NE(std::string(e.what()).find("flicker"), std::string::npos) << e.what();
+    // Against the simulator: the mean OADEV² at m = 1, 2, 4 over 10 series of 1e5 samples, within 3 % (the
+    // standard error of that mean is under 0.5 % at these m).
+    for (std::int64_t m : {1, 2, 4}) {
+        double mean = 0;
+        for (std::uint64_t seed = 1; seed <= 10; ++seed)
+            mean += allan::overlapping_avar(allan::simulate(FlickerNoise::from_coefficient(B), 1.0, 100000, 500 + seed), 1.0,
+                                            allan::TauGrid::explicit_list({m}), allan::DataKind::rate, allan::IntervalOptions::none())[0]
+                        .avar /
+                    10;
+        EXPECT_REL_NEAR(mean, allan::avar_discrete(FlickerNoise{B}, m, 1.0), 0.03) << "m = " << m;
     }
+    // A model with flicker has its discrete sum too.
+    const Model with_flicker{{WhiteNoise{1.0}, FlickerNoise{B}}};
+    EXPECT_REL_NEAR(allan::avar_discrete(with_flicker, 4, 1.0), 0.25 + allan::avar_discrete(FlickerNoise{B}, 4, 1.0), 1e-15);
 }
 
 TEST(ModelsDiscrete, TendsToTheContinuousFormsForShortSamples) {

@@ -105,45 +105,10 @@ inline void unpack(Model& model, const Eigen::VectorXd& theta) {
         for (auto& entry : free_parameters(t)) *entry.second = std::exp(theta(i++));
 }
 
-/// Allan variance of the sampled flicker process simulate.hpp makes (Kasdin & Walter 1992: one-sided PSD
-/// G(f) = B²τ0/sin(πfτ0) up to 1/(2τ0)): σ²(m) = ∫ G(f)·2sin⁴(πfmτ0)/(m·sin(πfτ0))² df
-/// = (2B²/(πm²))·∫₀^{π/2} sin⁴(mx)/sin³x dx (Simpson, cached per m). It is 2B²/π at m = 1, 1/ln 2 times
-/// the continuous plateau, and within 3e-5 of the plateau from m = 256 on, where the plateau is used.
-inline double kasdin_flicker_avar(double B, std::int64_t m) {
-    constexpr std::int64_t largest = 256;
-    if (m > largest) return 2 * B * B * std::log(2.0) / 3.141592653589793;
-    thread_local std::vector<double> integral(largest + 1, -1.0);
-    double& I = integral[static_cast<std::size_t>(m)];
-    if (I < 0) {
-        const std::int64_t n = 2 * (100 * m + 1000);
-        const double h = 1.5707963267948966 / static_cast<double>(n), md = static_cast<double>(m);
-        auto f = [&](std::int64_t i) {
-            if (i == 0) return 0.0;
-            const double x = h * static_cast<double>(i), s = std::sin(md * x), d = std::sin(x);
-            return s * s * s * s / (d * d * d);
-        };
-        double sum = f(0) + f(n);
-        for (std::int64_t i = 1; i < n; ++i) sum += f(i) * (i % 2 ? 4.0 : 2.0);
-        I = sum * h / 3;
-    }
-    return 2 * B * B / (3.141592653589793 * static_cast<double>(m * m)) * I;
-}
-
-/// The model's Allan variance at a point: when τ0 is known, each term's exact sampled curve (flicker:
-/// that of the Kasdin–Walter process above); the continuous curves otherwise.
+/// The model's Allan variance at a point: when τ0 is known, each term's exact sampled curve (models.hpp's
+/// avar_discrete; flicker: that of the Kasdin–Walter process simulate() makes); the continuous curves otherwise.
 inline double model_avar(const Model& model, std::int64_t m, double tau, double tau0) {
-    double a = 0;
-    for (const Term& t : model.terms)
-        a += std::visit(
-            [&](const auto& term) {
-                using T = std::decay_t<decltype(term)>;
-                if constexpr (std::is_same_v<T, FlickerNoise>) {
-                    if (tau0 > 0) return kasdin_flicker_avar(term.B, m);
-                }
-                return tau0 > 0 && has_discrete_avar(term) ? avar_discrete(term, m, tau0) : avar(term, tau);
-            },
-            t);
-    return a;
+    return tau0 > 0 ? avar_discrete(model, m, tau0) : avar(model, tau);
 }
 
 struct Point {

@@ -13,7 +13,7 @@
 /// Functions, for every term T and for Model (the sum of its terms) and Term (the variant):
 ///   double avar(const T&, double tau)                        continuous-time Allan variance [u²] at τ [s]
 ///   double avar_discrete(const T&, std::int64_t m, double tau0)  exact AVAR of the sampled series [u²]
-///   bool   has_discrete_avar(const T&)                       false for flicker (avar_discrete throws)
+///   bool   has_discrete_avar(const T&)                       true for every term (flicker: the Kasdin–Walter process)
 ///   double psd(const T&, double f)                           one-sided PSD [u²/Hz] at f [Hz]
 ///   double psd(const Quantization&, double f, double tau0)   quantization needs the sample interval
 ///   SpectralLine spectral_line(const Sinusoid&)              a sinusoid's power is a line, not a density
@@ -35,6 +35,8 @@
 namespace allan {
 
 namespace detail::models {
+
+constexpr double pi = 3.141592653589793;
 
 inline std::string number(double x) {
     std::ostringstream os;
@@ -313,11 +315,12 @@ inline double avar(const Sinusoid& t, double tau) {
 }
 
 // ---------------------------------------------------------------------------------------------------------
-// Whether a term has an exact discrete-time Allan variance (flicker noise has none in closed form).
+// Whether a term has an exact discrete-time Allan variance: every term now (flicker's is the Kasdin–Walter
+// process's); kept so that callers written for a term without one keep compiling.
 
 inline bool has_discrete_avar(const Quantization&) { return true; }
 inline bool has_discrete_avar(const WhiteNoise&) { return true; }
-inline bool has_discrete_avar(const FlickerNoise&) { return false; }
+inline bool has_discrete_avar(const FlickerNoise&) { return true; }
 inline bool has_discrete_avar(const RandomWalk&) { return true; }
 inline bool has_discrete_avar(const RateRamp&) { return true; }
 inline bool has_discrete_avar(const GaussMarkov&) { return true; }
@@ -343,14 +346,40 @@ inline double avar_discrete(const WhiteNoise& t, std::int64_t m, double tau0) {
     return t.N * t.N / (static_cast<double>(m) * tau0);
 }
 
-/// Flicker noise has no closed-form discrete Allan variance: always throws invalid_argument (use the
-/// continuous avar(), the plateau 2B²ln2/π).
+namespace detail::models {
+
+/// ∫₀^{π/2} sin⁴(mx)/sin³x dx by Simpson's rule (cached per m, thread-local), for m <= kasdin_largest_m.
+constexpr std::int64_t kasdin_largest_m = 256;
+inline double kasdin_flicker_integral(std::int64_t m) {
+    thread_local std::vector<double> integral(kasdin_largest_m + 1, -1.0);
+    double& I = integral[static_cast<std::size_t>(m)];
+    if (I < 0) {
+        const std::int64_t n = 2 * (100 * m + 1000);  // even; ≥ 200 intervals per period of sin(mx)
+        const double h = pi / 2 / static_cast<double>(n), md = static_cast<double>(m);
+        auto f = [&](std::int64_t i) {
+            if (i == 0) return 0.0;  // the integrand → m⁴x ⁴/x³ → 0
+            const double x = h * static_cast<double>(i), s = std::sin(md * x), d = std::sin(x);
+            return s * s * s * s / (d * d * d);
+        };
+        double sum = f(0) + f(n);
+        for (std::int64_t i = 1; i < n; ++i) sum += f(i) * (i % 2 ? 4.0 : 2.0);
+        I = sum * h / 3;
+    }
+    return I;
+}
+
+}  // namespace detail::models
+
+/// The sampled flicker process simulate.hpp makes (Kasdin & Walter 1992: one-sided PSD
+/// G(f) = B²τ0/sin(πfτ0) up to 1/(2τ0)): σ²(m) = ∫ G(f)·2sin⁴(πfmτ0)/(m·sin(πfτ0))² df
+/// = (2B²/(πm²))·∫₀^{π/2} sin⁴(mx)/sin³x dx. It is 2B²/π at m = 1, 1/ln 2 times the continuous plateau,
+/// and within 3e-5 of the plateau 2B²ln2/π from m = 256 on, where the plateau is returned. Unlike the
+/// other terms' forms this one depends on how the flicker series is made; it is that of simulate().
 inline double avar_discrete(const FlickerNoise& t, std::int64_t m, double tau0) {
     detail::models::check(t);
     detail::models::check_cluster(m, tau0, "avar_discrete");
-    detail::throw_invalid_argument(
-        "avar_discrete: flicker noise has no closed-form discrete Allan variance; use the continuous form "
-        "avar() (the plateau 2B^2 ln2/pi)");
+    if (m > detail::models::kasdin_largest_m) return avar(t, static_cast<double>(m) * tau0);
+    return 2 * t.B * t.B / (detail::models::pi * static_cast<double>(m * m)) * detail::models::kasdin_flicker_integral(m);
 }
 
 /// K²τ0(2m² + 1)/(6m), the sampled random walk with increments of variance K²τ0 (DESIGN §3).

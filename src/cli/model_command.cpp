@@ -47,7 +47,7 @@ void run_model(const ModelOptions& o) {
     const auto m_max = static_cast<std::int64_t>(std::floor(tau_max / tau0 * (1 + 1e-12)));
     const std::vector<std::int64_t> ms = TauGrid::parse(o.taus).cluster_sizes(m_max);
 
-    // Every value first, so that a model without a discrete form fails before anything is printed.
+    // Every value first, so that a bad argument fails before anything is printed.
     struct Row {
         std::int64_t m;
         double tau, total;
@@ -121,7 +121,7 @@ void add_model_command(CLI::App& app) {
     cmd->add_option("--taus", o->taus, "cluster sizes m (tau = m*tau0): octave, decade, all, per-decade:K, m1,m2,...");
     cmd->add_option("--tau0", o->tau0, "sample interval in seconds (default 1)");
     cmd->add_option("--tau-max", o->tau_max, "largest tau in seconds (default 1e5*tau0)");
-    cmd->add_flag("--discrete", o->discrete, "exact curve of the sampled series at --tau0 (not for flicker)");
+    cmd->add_flag("--discrete", o->discrete, "exact curve of the sampled series at --tau0 (flicker: the Kasdin-Walter process allan simulate makes)");
     cmd->add_flag("--json", o->json, "print JSON instead of a table");
     cmd->callback([o] { run_model(*o); });
 }
