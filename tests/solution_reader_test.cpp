@@ -2,8 +2,10 @@
 // reference files, and the errors for what it cannot read.
 
 #include <allan/error.hpp>
+#include <allan/io/file_text.hpp>
 #include <allan/io/gnss_errors.hpp>
 #include <allan/io/solution_reader.hpp>
+#include <allan/io/text_series.hpp>
 
 #include "support/pbo_sample.hpp"
 #include "support/reference.hpp"
@@ -12,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <optional>
 #include <string>
 
 namespace {
@@ -39,6 +42,22 @@ TEST(SolutionReader, DetectsEachRealFormat) {
     EXPECT_EQ(read_solution(pbo).format, "pbo");
     EXPECT_TRUE(is_solution_file(pbo));
     EXPECT_FALSE(is_solution_file(data_path("stable32/PHASE.DAT")));
+}
+
+TEST(SolutionReader, OneReadThenEitherParser) {
+    // read_file_text inflates a .gz; parse_solution_if_recognised takes a solution's text and gives the same
+    // epochs as read_solution, and declines a plain series, which parse_text_series then reads.
+    const std::string nmea = data_path("gnss/ref_L6.nmea.gz");
+    const std::string text = allan::io::read_file_text(nmea);
+    EXPECT_NE(text.find("$G"), std::string::npos) << "inflated";
+    const std::optional<allan::io::SolutionFile> f = allan::io::parse_solution_if_recognised(text, nmea);
+    ASSERT_TRUE(f.has_value());
+    EXPECT_EQ(f->format, "nmea");
+    EXPECT_EQ(f->epochs.size(), read_solution(nmea).epochs.size());
+    const std::string series = "# a series\n1.5\n2.5\n";
+    EXPECT_FALSE(allan::io::parse_solution_if_recognised(series, "series.txt").has_value());
+    EXPECT_EQ(allan::io::parse_text_series(series, "series.txt").values[0].size(), 2);
+    EXPECT_THROW(allan::io::read_file_text(data_path("gnss/no_such_file")), allan::parse_error);
 }
 
 TEST(SolutionReader, NamedFormatOverridesDetection) {

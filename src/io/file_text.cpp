@@ -9,7 +9,7 @@
 #include <cstring>
 #include <memory>
 
-namespace allan::io::detail {
+namespace allan::io {
 
 std::string read_file_text(const std::string& path) {
     errno = 0;
@@ -29,6 +29,8 @@ std::string read_file_text(const std::string& path) {
     return text;
 }
 
+namespace detail {
+
 void require_text(std::string_view text, const std::string& source) {
     const std::size_t nul = text.find('\0');
     if (nul == std::string_view::npos) return;
@@ -36,4 +38,6 @@ void require_text(std::string_view text, const std::string& source) {
     throw parse_error(source, line, 0, "binary data (a NUL byte): not a text file");
 }
 
-}  // namespace allan::io::detail
+}  // namespace detail
+
+}  // namespace allan::io

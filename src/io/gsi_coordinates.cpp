@@ -140,7 +140,7 @@ std::vector<StationCoordinates> parse_gsi_coordinates(const std::string& text, c
 }
 
 std::vector<StationCoordinates> read_gsi_coordinates(const std::string& path) {
-    return parse_gsi_coordinates(detail::read_file_text(path), path);
+    return parse_gsi_coordinates(read_file_text(path), path);
 }
 
 StationCoordinates gsi_coordinates_at(const std::vector<StationCoordinates>& rows, int year, int month, int day) {

@@ -239,6 +239,6 @@ SolutionFile parse_nmea(const std::string& text, const std::string& source) {
     return out;
 }
 
-SolutionFile read_nmea(const std::string& path) { return parse_nmea(detail::read_file_text(path), path); }
+SolutionFile read_nmea(const std::string& path) { return parse_nmea(read_file_text(path), path); }
 
 }  // namespace allan::io

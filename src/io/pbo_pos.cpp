@@ -145,6 +145,6 @@ SolutionFile parse_pbo_pos(const std::string& text, const std::string& source) {
     return out;
 }
 
-SolutionFile read_pbo_pos(const std::string& path) { return parse_pbo_pos(detail::read_file_text(path), path); }
+SolutionFile read_pbo_pos(const std::string& path) { return parse_pbo_pos(read_file_text(path), path); }
 
 }  // namespace allan::io

@@ -433,7 +433,7 @@ SolutionFile parse_rtklib_pos(const std::string& text, const std::string& source
 }
 
 SolutionFile read_rtklib_pos(const std::string& path, RtklibFormat format) {
-    return parse_rtklib_pos(detail::read_file_text(path), path, format);
+    return parse_rtklib_pos(read_file_text(path), path, format);
 }
 
 }  // namespace allan::io

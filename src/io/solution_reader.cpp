@@ -99,13 +99,16 @@ bool looks_like_solution(const std::string& text) {
     return has_rtklib_title(text) || has_pbo_header(text) || has_nmea(text);
 }
 
-bool is_solution_file(const std::string& path) { return looks_like_solution(detail::read_file_text(path)); }
+bool is_solution_file(const std::string& path) { return looks_like_solution(read_file_text(path)); }
 
 std::optional<SolutionFile> read_solution_if_recognised(const std::string& path) {
-    const std::string text = detail::read_file_text(path);
+    return parse_solution_if_recognised(read_file_text(path), path);
+}
+
+std::optional<SolutionFile> parse_solution_if_recognised(const std::string& text, const std::string& source) {
     if (!looks_like_solution(text)) return std::nullopt;
-    detail::require_text(text, path);
-    return parse_recognised(text, path);
+    detail::require_text(text, source);
+    return parse_recognised(text, source);
 }
 
 SolutionFile read_solution(const std::string& path, const std::string& format) {
@@ -119,7 +122,7 @@ SolutionFile read_solution(const std::string& path, const std::string& format) {
     if (format != "auto")
         throw invalid_argument("unknown --format '" + format +
                                "' (expected auto, rtklib, rtklib-llh, rtklib-xyz, rtklib-enu, nmea, pbo or table:KIND:T,A,B,C)");
-    const std::string text = detail::read_file_text(path);
+    const std::string text = read_file_text(path);
     detail::require_text(text, path);
     if (looks_like_solution(text)) return parse_recognised(text, path);
     if (text.find("+SITE/INF") != std::string::npos)
@@ -130,7 +133,7 @@ SolutionFile read_solution(const std::string& path, const std::string& format) {
 }
 
 Geodetic read_reference_file(const std::string& path, double time) {
-    const std::string text = detail::read_file_text(path);
+    const std::string text = read_file_text(path);
     if (has_pbo_header(text)) {
         const SolutionFile f = parse_pbo_pos(text, path);
         const auto& r = *f.reference_geodetic;

@@ -109,7 +109,7 @@ TextSeries parse_text_series(const std::string& text, const std::string& source,
 }
 
 TextSeries read_text_series(const std::string& path, const std::vector<int>& columns) {
-    return parse_text_series(detail::read_file_text(path), path, columns);
+    return parse_text_series(read_file_text(path), path, columns);
 }
 
 }  // namespace allan::io

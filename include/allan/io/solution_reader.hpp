@@ -28,6 +28,10 @@ bool is_solution_file(const std::string& path);
 /// read once.
 std::optional<SolutionFile> read_solution_if_recognised(const std::string& path);
 
+/// As read_solution_if_recognised, on a file's text already in memory (read_file_text); `source` names it in
+/// errors. Lets a caller that falls back to parse_text_series read the file once.
+std::optional<SolutionFile> parse_solution_if_recognised(const std::string& text, const std::string& source);
+
 /// Reference coordinates from a station-coordinate file: a GSI F-format file (the row of the UTC date of
 /// `time`, seconds since 1980-01-06) or a PBO .pos file (its NEU reference position).
 Geodetic read_reference_file(const std::string& path, double time);
