@@ -2,7 +2,7 @@
 #include <allan/io/text_series.hpp>
 
 #include "file_text.hpp"
-
+#include "line_fields.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -15,12 +15,8 @@
 namespace allan::io {
 namespace {
 
-bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
-
-struct Field {
-    std::string_view text;
-    std::size_t column;  // 1-based column of its first character in the line
-};
+using detail::Field;
+using detail::is_blank;
 
 // Splits a data line into fields separated by a run of blanks or by one comma with optional blanks.
 // Returns the fields up to and including index `needed`, stopping early as soon as that one is found.
@@ -39,7 +35,7 @@ std::vector<Field> split_fields(std::string_view line, std::size_t needed, const
         } else {
             const std::size_t start = i;
             while (i < line.size() && line[i] != ',' && !is_blank(line[i])) ++i;
-            fields.push_back({line.substr(start, i - start), start + 1});
+            fields.push_back({line.substr(start, i - start), static_cast<std::int64_t>(start + 1)});
             after_comma = false;
         }
         while (i < line.size() && is_blank(line[i])) ++i;
@@ -55,13 +51,13 @@ double parse_number(const Field& f, const std::string& source, std::int64_t line
     double v = 0;
     const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
     if (ec == std::errc::result_out_of_range)
-        throw parse_error(source, line_no, static_cast<std::int64_t>(f.column),
+        throw parse_error(source, line_no, f.column,
                           "number out of range: '" + std::string(f.text) + "'");
     if (ec != std::errc() || end != t.data() + t.size())
-        throw parse_error(source, line_no, static_cast<std::int64_t>(f.column),
+        throw parse_error(source, line_no, f.column,
                           "not a number: '" + std::string(f.text) + "'");
     if (std::isinf(v))
-        throw parse_error(source, line_no, static_cast<std::int64_t>(f.column),
+        throw parse_error(source, line_no, f.column,
                           "infinite value '" + std::string(f.text) + "' (write nan for a missing sample)");
     return v;
 }
