@@ -205,15 +205,6 @@ TEST(AnalyzeCli, ProgressOnlyOnATerminal) {
     EXPECT_NE(fit.find("allan fit: U: bootstrap 2/2"), std::string::npos) << fit;
 }
 
-void expect_one_line_failure(const std::string& args, const std::string& expected) {
-    const CommandResult r = run_allan(args);
-    EXPECT_NE(r.status, 0) << args;
-    EXPECT_EQ(r.out, "") << args;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
-    EXPECT_EQ(r.err.rfind("allan: ", 0), 0u) << r.err;
-    EXPECT_NE(r.err.find(expected), std::string::npos) << args << ": " << r.err;
-}
-
 TEST(AnalyzeCli, BadArgumentsFailWithOneLine) {
     expect_one_line_failure("analyze", "--input");
     expect_one_line_failure("analyze --input /no/such/file.pos", "/no/such/file.pos");

@@ -182,8 +182,6 @@ TEST(CliSimulate, SeriesFollowsTheModelThroughAllanDev) {
     for (Eigen::Index k = 0; k < 100 && std::getline(lines, line); ++k) EXPECT_EQ(std::strtod(line.c_str(), nullptr), y(k));
 }
 
-void expect_one_line_failure(const std::string& args, const std::string& fragment);
-
 std::string gnss(const std::string& name) { return "'" + data_path("gnss/" + name) + "'"; }
 std::string madoca(const std::string& name) {
     return "'" + allan::test::example_data_path("madoca_malib_tsukuba_2024/" + name) + "'";
@@ -363,15 +361,6 @@ TEST(CliErrors, BadInputsNameTheFileAndLine) {
     expect_one_line_failure("errors --input " + gnss("rtklib_demo1_out.pos") + " --ref 1,2", "--ref");
     expect_one_line_failure("errors --input " + gnss("rtklib_demo1_out.pos") + " --ref-ecef 1,2,x", "--ref-ecef");
     expect_one_line_failure("errors --input " + gnss("rtklib_demo1_out.pos") + " --format gpx", "gpx");
-}
-
-void expect_one_line_failure(const std::string& args, const std::string& fragment) {
-    const CommandResult r = run_allan(args);
-    EXPECT_NE(r.status, 0) << args;
-    EXPECT_EQ(r.out, "") << args;
-    ASSERT_FALSE(r.err.empty()) << args;
-    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "not one line: " << r.err;
-    EXPECT_NE(r.err.find(fragment), std::string::npos) << r.err;
 }
 
 TEST(CliDev, BadArgumentsFailWithOneLine) {

@@ -493,6 +493,17 @@ TEST(ModelsModel, ScaledIsTheModelOfTheScaledSeries) {
     EXPECT_EQ(std::get<Sinusoid>(mm.terms[6]).f0, 1.0 / 86.0);
 }
 
+TEST(ModelsModel, ContinuousSpectrumLeavesOutRampsAndLines) {
+    // A ramp has no PSD and a sinusoid is a line: what remains has psd() = the sum written out.
+    const double N = 2e-3, tc = 50.0, s = 1e-2, K = 1e-5;
+    const Model all{{WhiteNoise{N}, RateRamp{1e-6}, GaussMarkov{tc, s}, Sinusoid{1e-3, 0.01}, RandomWalk{K}}};
+    const Model c = allan::continuous_spectrum(all);
+    ASSERT_EQ(c.terms.size(), 3u);
+    for (double f : {1e-3, 0.1})
+        EXPECT_REL_NEAR(allan::psd(c, f),
+                        2 * N * N + 4 * s * s * tc / (1 + std::pow(2 * pi * f * tc, 2)) + 2 * K * K / std::pow(2 * pi * f, 2), 1e-14);
+}
+
 TEST(ModelsModel, TermNamesAreTheSpecNames) {
     EXPECT_EQ(allan::term_name(WhiteNoise{}), "white");
     EXPECT_EQ(allan::term_name(FlickerNoise{}), "flicker");

@@ -551,18 +551,11 @@ inline bool has_discrete_avar(const Model& model) {
     return true;
 }
 
-/// Σ avar_discrete of the terms [u²]; throws invalid_argument if a term (flicker) has none.
+/// Σ avar_discrete of the terms [u²].
 inline double avar_discrete(const Model& model, std::int64_t m, double tau0) {
     detail::models::check_cluster(m, tau0, "avar_discrete");
     double sum = 0;
-    for (std::size_t i = 0; i < model.terms.size(); ++i) {
-        const Term& t = model.terms[i];
-        if (!has_discrete_avar(t))
-            detail::throw_invalid_argument("avar_discrete: term " + std::to_string(i + 1) + " (" + term_name(t) +
-                                           ") has no closed-form discrete Allan variance; use the continuous "
-                                           "form avar(model, tau)");
-        sum += avar_discrete(t, m, tau0);
-    }
+    for (const Term& t : model.terms) sum += avar_discrete(t, m, tau0);
     return sum;
 }
 
@@ -602,6 +595,15 @@ inline Model scaled(const Model& model, double k) {
                 else term.A *= a;
             },
             t);
+    return out;
+}
+
+/// The terms of a model that have a spectral density: all but ramps (deterministic, no PSD) and sinusoids
+/// (lines, spectral_lines()). Its psd() is the model's density wherever the model has one.
+inline Model continuous_spectrum(const Model& model) {
+    Model out;
+    for (const Term& t : model.terms)
+        if (!std::holds_alternative<RateRamp>(t) && !std::holds_alternative<Sinusoid>(t)) out.terms.push_back(t);
     return out;
 }
 

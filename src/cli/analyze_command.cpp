@@ -94,19 +94,11 @@ Psd scaled(const Psd& p, double k) {
     return out;
 }
 
-// The stationary part of a model, whose PSD exists: a ramp (deterministic drift) has none.
-Model with_psd(const Model& m) {
-    Model out;
-    for (const Term& t : m.terms)
-        if (!std::holds_alternative<RateRamp>(t)) out.terms.push_back(t);
-    return out;
-}
-
-AxisAnalysis analyse_axis(const std::string& name, const Eigen::VectorXd& errors, double tau0, const AnalyzeOptions& o,
-                          const std::optional<Model>& start, Progress& progress) {
+AxisAnalysis analyse_axis(const std::string& name, const Eigen::VectorXd& errors, double tau0, const TauGrid& grid,
+                          const AnalyzeOptions& o, const std::optional<Model>& start, Progress& progress) {
     AxisAnalysis a{name, {}, {}, {}};
     progress.update(name + ": Allan deviation");
-    a.curve = statistic_curve(Statistic::oadev, errors, tau0, TauGrid::parse(o.taus), DataKind::rate, IntervalOptions::at(o.ci));
+    a.curve = statistic_curve(Statistic::oadev, errors, tau0, grid, DataKind::rate, IntervalOptions::at(o.ci));
     FitOptions options;
     options.tau0 = tau0;
     options.bootstrap = o.bootstrap;
@@ -130,7 +122,7 @@ nlohmann::json analysis_json(const AnalyzeOptions& o, const SolutionErrors& read
     const io::ErrorStatistics& st = read.statistics;
     nlohmann::json series = nlohmann::json::array();
     for (const AxisAnalysis& a : axes) {
-        const Model stationary = with_psd(a.fit.model);
+        const Model stationary = continuous_spectrum(a.fit.model);
         series.push_back({{"name", a.name},
                           {"samples", a.curve.samples},
                           {"gaps", a.curve.gaps},
@@ -251,7 +243,7 @@ void write_plots(const AnalyzeOptions& o, const std::vector<AxisAnalysis>& axes,
 void run_analyze(const AnalyzeOptions& o) {
     if (!(o.ci > 0 && o.ci < 1)) throw invalid_argument("--ci must lie strictly between 0 and 1, got " + std::to_string(o.ci));
     if (o.bootstrap < 0) throw invalid_argument("--bootstrap must be >= 0, got " + std::to_string(o.bootstrap));
-    TauGrid::parse(o.taus);  // a bad grid fails before the file is read
+    const TauGrid grid = TauGrid::parse(o.taus);  // a bad grid fails before the file is read
     const std::optional<Model> start = o.model == "auto" ? std::nullopt : std::optional<Model>(parse_model(o.model));
 
     Progress progress("allan analyze");
@@ -263,7 +255,7 @@ void run_analyze(const AnalyzeOptions& o) {
         {"E", &read.errors.e}, {"N", &read.errors.n}, {"U", &read.errors.u}};
     for (const auto& [name, values] : series) {
         try {
-            axes.push_back(analyse_axis(name, *values, tau0, o, start, progress));
+            axes.push_back(analyse_axis(name, *values, tau0, grid, o, start, progress));
         } catch (const invalid_argument& e) {
             throw invalid_argument(o.solution.input + ", axis " + name + ": " + e.what());
         }

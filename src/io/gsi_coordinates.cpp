@@ -56,14 +56,11 @@ std::vector<StationCoordinates> parse_gsi_coordinates(const std::string& text, c
     bool saw_data = false;
     std::string e_name, id;
 
-    std::int64_t line_no = 0;
-    std::size_t pos = 0;
-    while (pos < text.size()) {
-        std::size_t eol = text.find('\n', pos);
-        if (eol == std::string::npos) eol = text.size();
-        std::string_view line(text.data() + pos, eol - pos);
-        pos = eol + 1;
-        p.set_line(++line_no);
+    detail::TextLines lines(text);
+    std::string_view line;
+    while (lines.next(line)) {
+        const std::int64_t line_no = lines.number();
+        p.set_line(line_no);
         while (!line.empty() && is_blank(line.back())) line.remove_suffix(1);
         if (line.empty()) continue;
 

@@ -1,6 +1,6 @@
 #pragma once
-// Internal to allan::io: what the line-oriented readers (GSI, PBO, NMEA) share — fields located by
-// column, splitting on blanks, and a parser base whose errors name source:line:column.
+// Internal to allan::io: what the line-oriented readers share — the lines of a text with their numbers,
+// fields located by column, splitting on blanks, and a parser base whose errors name source:line:column.
 
 #include <allan/error.hpp>
 
@@ -15,6 +15,30 @@ namespace allan::io::detail {
 
 inline bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 inline bool is_digit(char c) { return c >= '0' && c <= '9'; }
+
+/// The lines of a text, in order, each without its '\n' (a '\r' before it is kept), numbered from 1.
+class TextLines {
+public:
+    explicit TextLines(std::string_view text) : text_(text) {}
+
+    /// The next line into `line`; false after the last one.
+    bool next(std::string_view& line) {
+        if (pos_ >= text_.size()) return false;
+        std::size_t eol = text_.find('\n', pos_);
+        if (eol == std::string_view::npos) eol = text_.size();
+        line = text_.substr(pos_, eol - pos_);
+        pos_ = eol + 1;
+        ++number_;
+        return true;
+    }
+    /// 1-based number of the line next() gave last.
+    std::int64_t number() const { return number_; }
+
+private:
+    std::string_view text_;
+    std::size_t pos_ = 0;
+    std::int64_t number_ = 0;
+};
 
 struct Field {
     std::string_view text;

@@ -127,14 +127,11 @@ SolutionFile parse_nmea(const std::string& text, const std::string& source) {
     double rmc_day = 0, rmc_tod = 0;
     std::int64_t gga_seen = 0;
 
-    std::int64_t line_no = 0;
-    std::size_t pos = 0;
-    while (pos < text.size()) {
-        std::size_t eol = text.find('\n', pos);
-        if (eol == std::string::npos) eol = text.size();
-        std::string_view line(text.data() + pos, eol - pos);
-        pos = eol + 1;
-        p.set_line(++line_no);
+    detail::TextLines lines(text);
+    std::string_view line;
+    while (lines.next(line)) {
+        const std::int64_t line_no = lines.number();
+        p.set_line(line_no);
         while (!line.empty() && is_blank(line.back())) line.remove_suffix(1);
         std::size_t start = 0;
         while (start < line.size() && is_blank(line[start])) ++start;

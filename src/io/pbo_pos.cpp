@@ -69,14 +69,11 @@ SolutionFile parse_pbo_pos(const std::string& text, const std::string& source) {
     Parser p(source);
     std::vector<Field> f;
     bool in_rows = false;
-    std::int64_t line_no = 0;
-    std::size_t pos = 0;
-    while (pos < text.size()) {
-        std::size_t eol = text.find('\n', pos);
-        if (eol == std::string::npos) eol = text.size();
-        std::string_view line(text.data() + pos, eol - pos);
-        pos = eol + 1;
-        p.set_line(++line_no);
+    detail::TextLines lines(text);
+    std::string_view line;
+    while (lines.next(line)) {
+        const std::int64_t line_no = lines.number();
+        p.set_line(line_no);
         while (!line.empty() && is_blank(line.back())) line.remove_suffix(1);
 
         if (!in_rows) {

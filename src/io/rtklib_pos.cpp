@@ -5,6 +5,7 @@
 #include <allan/io/rtklib_pos.hpp>
 
 #include "file_text.hpp"
+#include "line_fields.hpp"
 
 #include <GeographicLib/Geocentric.hpp>
 
@@ -325,14 +326,10 @@ SolutionFile parse_rtklib_pos(const std::string& text, const std::string& source
     out.path = source;
     Header h;
     std::vector<Token> tok;
-    std::int64_t line_no = 0;
-    std::size_t pos = 0;
-    while (pos < text.size()) {
-        std::size_t eol = text.find('\n', pos);
-        if (eol == std::string::npos) eol = text.size();
-        std::string_view line(text.data() + pos, eol - pos);
-        pos = eol + 1;
-        ++line_no;
+    detail::TextLines lines(text);
+    std::string_view line;
+    while (lines.next(line)) {
+        const std::int64_t line_no = lines.number();
         if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
         std::size_t first = 0;
         while (first < line.size() && is_blank(line[first])) ++first;

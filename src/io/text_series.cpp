@@ -71,14 +71,10 @@ TextSeries parse_text_series(const std::string& text, const std::string& source,
     const auto widest = static_cast<std::size_t>(*std::max_element(columns.begin(), columns.end()));
 
     std::vector<std::vector<double>> values(columns.size());
-    std::int64_t line_no = 0;
-    std::size_t pos = 0;
-    while (pos < text.size()) {
-        std::size_t eol = text.find('\n', pos);
-        if (eol == std::string::npos) eol = text.size();
-        std::string_view line(text.data() + pos, eol - pos);
-        pos = eol + 1;
-        ++line_no;
+    detail::TextLines lines(text);
+    std::string_view line;
+    while (lines.next(line)) {
+        const std::int64_t line_no = lines.number();
         const std::size_t comment = line.find_first_of("#%");
         if (comment != std::string_view::npos) line = line.substr(0, comment);
         if (std::all_of(line.begin(), line.end(), is_blank)) continue;

@@ -132,9 +132,6 @@ void add_allan_axis(LogLogPlot& plot, const AxisCurve& axis, const std::string& 
 // ---------------------------------------------------------------------------------------------------------
 // PSD.
 
-/// A ramp has no PSD and a sinusoid's power is a line, not a density (models.hpp).
-bool has_density(const Term& t) { return !std::holds_alternative<RateRamp>(t) && !std::holds_alternative<Sinusoid>(t); }
-
 PlotSeries psd_data(const AxisPsd& axis, const std::string& colour) {
     PlotSeries s = data_series(axis.name, colour);
     for (const PsdPoint& p : axis.psd.points) {
@@ -157,9 +154,7 @@ PlotSeries psd_curve(const Model& model, const std::vector<double>& f, double ta
 void add_psd_axis(LogLogPlot& plot, const AxisPsd& axis, const std::string& colour, double tau0) {
     plot.series.push_back(psd_data(axis, colour));
     if (!axis.model || axis.psd.points.empty()) return;
-    Model densities;
-    for (const Term& t : axis.model->terms)
-        if (has_density(t)) densities.terms.push_back(t);
+    const Model densities = continuous_spectrum(*axis.model);  // a ramp has no PSD, a sinusoid is a line
     if (densities.terms.empty()) return;
     const auto [lo, hi] = std::minmax_element(axis.psd.points.begin(), axis.psd.points.end(),
                                               [](const PsdPoint& a, const PsdPoint& b) { return a.f < b.f; });
