@@ -38,6 +38,7 @@ allan_add_test(slopes_test)
 allan_add_test(kalman_test)
 target_include_directories(kalman_test PRIVATE "${PROJECT_SOURCE_DIR}/examples")  # the Monte-Carlo core of examples/kalman_consistency
 allan_add_test(expected_statistic_test)
+allan_add_test(gaps_test)
 
 # The SVG plots (svg_plot.hpp, analysis_plots.hpp), read back by an XML parser.
 find_package(EXPAT REQUIRED)

@@ -10,6 +10,7 @@
 #include <allan/expected_statistic.hpp>
 #include <allan/fit.hpp>
 #include <allan/fit_check.hpp>
+#include <allan/gaps.hpp>
 #include <allan/hadamard.hpp>
 #include <allan/kalman.hpp>
 #include <allan/model_spec.hpp>

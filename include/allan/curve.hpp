@@ -86,6 +86,27 @@ struct IntervalOptions {
     static IntervalOptions with_alpha(int alpha, double confidence = 0.683) { return {true, confidence, true, alpha}; }
 };
 
+/// How missing (NaN) samples enter a statistic (DESIGN §2 "Gaps").
+enum class GapPolicy {
+    strict,    ///< a term is used only if every sample it touches is valid (Stable32; the library's default)
+    tolerant,  ///< rate data: a cluster mean uses its valid samples when at least `min_valid` of them are valid
+};
+
+inline const char* to_string(GapPolicy policy) { return policy == GapPolicy::strict ? "strict" : "tolerant"; }
+
+/// The gap policy of a statistic. The tolerant policy applies to rate data only: a phase point cannot be
+/// averaged around, so phase data keep the strict rule (fill them first if that is wanted: gaps.hpp).
+/// Default min_valid 0.9: a cluster that lost a fraction 1 − f of its samples has its mean's white-noise
+/// variance raised by 1/f (≤ 11 %) and its centre moved by at most (1 − f)/2 of its length (≤ 5 %), so a
+/// term that uses it is within the scatter of its neighbours; a 3-sample gap every 900 then cuts no m ≥ 30.
+struct GapOptions {
+    GapPolicy policy = GapPolicy::strict;
+    double min_valid = 0.9;  ///< tolerant: the fraction of a cluster's samples that must be valid, in (0, 1]
+
+    static GapOptions strict() { return {GapPolicy::strict, 1.0}; }
+    static GapOptions tolerant(double min_valid = 0.9) { return {GapPolicy::tolerant, min_valid}; }
+};
+
 /// Relative 1-σ error of an Allan deviation from M samples at cluster size m:
 /// 1/√(2(M/m − 1)) (Niu et al. 2013, eq. 2); +∞ when fewer than two clusters fit.
 inline double paper_eq2_error(double samples, double m) {
@@ -127,6 +148,8 @@ struct BasicCurve {
     Scalar tau0 = 0;            ///< sample interval [s]
     std::int64_t samples = 0;   ///< input length (valid and missing)
     std::int64_t gaps = 0;      ///< input samples that were NaN
+    GapPolicy gap_policy = GapPolicy::strict;  ///< the rule the terms were chosen by (tolerant only for rate data)
+    double min_valid = 1.0;     ///< tolerant: the fraction of valid samples a cluster needed; 1 when strict
     double confidence = 0;      ///< level of ci_lo/ci_hi (e.g. 0.683); 0 when no intervals were computed
     std::vector<Point> points;  ///< ascending m
 

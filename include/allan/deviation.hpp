@@ -15,8 +15,9 @@ namespace allan {
 template <class Derived>
 BasicCurve<typename Derived::Scalar> statistic_curve(Statistic stat, const Eigen::DenseBase<Derived>& data, double tau0,
                                                      const TauGrid& grid, DataKind kind = DataKind::rate,
-                                                     const IntervalOptions& intervals = {}) {
-    return detail::statistic_curve<typename Derived::Scalar>(stat, data, tau0, grid, kind, intervals);
+                                                     const IntervalOptions& intervals = {},
+                                                     const GapOptions& gaps = GapOptions::strict()) {
+    return detail::statistic_curve<typename Derived::Scalar>(stat, data, tau0, grid, kind, intervals, gaps);
 }
 
 }  // namespace allan

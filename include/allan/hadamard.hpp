@@ -17,8 +17,9 @@ namespace allan {
 template <class Derived>
 BasicCurve<typename Derived::Scalar> hadamard_var(const Eigen::DenseBase<Derived>& data, double tau0,
                                                   const TauGrid& grid, DataKind kind = DataKind::rate,
-                                                  const IntervalOptions& intervals = {}) {
-    return detail::statistic_curve<typename Derived::Scalar>(Statistic::hdev, data, tau0, grid, kind, intervals);
+                                                  const IntervalOptions& intervals = {},
+                                                  const GapOptions& gaps = GapOptions::strict()) {
+    return detail::statistic_curve<typename Derived::Scalar>(Statistic::hdev, data, tau0, grid, kind, intervals, gaps);
 }
 
 /// Overlapping Hadamard variance (SP 1065 eq. 18):
@@ -26,8 +27,9 @@ BasicCurve<typename Derived::Scalar> hadamard_var(const Eigen::DenseBase<Derived
 template <class Derived>
 BasicCurve<typename Derived::Scalar> overlapping_hadamard_var(const Eigen::DenseBase<Derived>& data, double tau0,
                                                               const TauGrid& grid, DataKind kind = DataKind::rate,
-                                                              const IntervalOptions& intervals = {}) {
-    return detail::statistic_curve<typename Derived::Scalar>(Statistic::ohdev, data, tau0, grid, kind, intervals);
+                                                              const IntervalOptions& intervals = {},
+                                                              const GapOptions& gaps = GapOptions::strict()) {
+    return detail::statistic_curve<typename Derived::Scalar>(Statistic::ohdev, data, tau0, grid, kind, intervals, gaps);
 }
 
 }  // namespace allan

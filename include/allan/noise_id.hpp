@@ -118,8 +118,11 @@ MaskedSeries series_at(const PhaseSeries<Acc>& s, std::int64_t m) {
         }
     } else {
         for (std::int64_t k = 0; k + m < s.points(); k += m) {
-            r.v.push_back(static_cast<double>(s.x[static_cast<std::size_t>(k + m)] - s.x[static_cast<std::size_t>(k)]));
-            r.ok.push_back(static_cast<char>(s.span_valid(k, m)));
+            bool usable = s.span_valid(k, m);
+            const Acc sum = s.tolerant() ? s.cluster_sum(k, m, usable)
+                                         : s.x[static_cast<std::size_t>(k + m)] - s.x[static_cast<std::size_t>(k)];
+            r.v.push_back(static_cast<double>(sum));
+            r.ok.push_back(static_cast<char>(usable));
         }
     }
     return r;
@@ -187,9 +190,12 @@ NoiseId b1_noise_id(NoiseIdContext<Acc>& context, std::int64_t m, bool overlappi
     // Cluster averages (in x units per cluster) for the standard variance; AVAR of the same clusters.
     const std::int64_t clusters = (s.points() - 1) / m;
     std::vector<double> y;
-    for (std::int64_t k = 0; k < clusters; ++k)
-        if (s.span_valid(k * m, m))
-            y.push_back(static_cast<double>(s.x[static_cast<std::size_t>((k + 1) * m)] - s.x[static_cast<std::size_t>(k * m)]));
+    for (std::int64_t k = 0; k < clusters; ++k) {
+        bool usable = s.span_valid(k * m, m);
+        const Acc sum = s.tolerant() ? s.cluster_sum(k * m, m, usable)
+                                     : s.x[static_cast<std::size_t>((k + 1) * m)] - s.x[static_cast<std::size_t>(k * m)];
+        if (usable) y.push_back(static_cast<double>(sum));
+    }
     // Stable32 takes the non-overlapping Allan variance for ADEV and the overlapping one for every other
     // statistic: any other choice changes α at the largest τ of the GPS 1PPS or the TIC set.
     const TermSum<Acc> adev_terms = sum_differences(s, m, overlapping ? 1 : m, 2);

@@ -16,8 +16,9 @@ namespace allan {
 /// x* the phase points reflected about both ends; n = N_x − 2 at every m (Stable32's "#"). m <= (N_x − 1)/2.
 template <class Derived>
 BasicCurve<typename Derived::Scalar> total_var(const Eigen::DenseBase<Derived>& data, double tau0, const TauGrid& grid,
-                                               DataKind kind = DataKind::rate, const IntervalOptions& intervals = {}) {
-    return detail::statistic_curve<typename Derived::Scalar>(Statistic::totdev, data, tau0, grid, kind, intervals);
+                                               DataKind kind = DataKind::rate, const IntervalOptions& intervals = {},
+                                               const GapOptions& gaps = GapOptions::strict()) {
+    return detail::statistic_curve<typename Derived::Scalar>(Statistic::totdev, data, tau0, grid, kind, intervals, gaps);
 }
 
 }  // namespace allan

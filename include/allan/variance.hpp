@@ -6,7 +6,8 @@
 ///
 /// Common parameters: `data` rate samples (data unit u) or phase samples (s), NaN for missing ones; `tau0`
 /// the sample interval [s], finite and > 0; `grid` the cluster sizes; `intervals` whether to identify the
-/// noise and attach EDF and chi-square bounds (IntervalOptions::none() skips them).
+/// noise and attach EDF and chi-square bounds (IntervalOptions::none() skips them); `gaps` the gap policy
+/// (GapOptions::strict(), the default, or GapOptions::tolerant(f) for rate data: curve.hpp).
 /// Variances are in u² for rate data and dimensionless for phase data in s (TDEV: see time_var).
 
 #include <allan/curve.hpp>
@@ -22,8 +23,9 @@ namespace allan {
 /// n = N_C − 1 valid terms.
 template <class Derived>
 BasicCurve<typename Derived::Scalar> avar(const Eigen::DenseBase<Derived>& data, double tau0, const TauGrid& grid,
-                                          DataKind kind = DataKind::rate, const IntervalOptions& intervals = {}) {
-    return detail::statistic_curve<typename Derived::Scalar>(Statistic::adev, data, tau0, grid, kind, intervals);
+                                          DataKind kind = DataKind::rate, const IntervalOptions& intervals = {},
+                                          const GapOptions& gaps = GapOptions::strict()) {
+    return detail::statistic_curve<typename Derived::Scalar>(Statistic::adev, data, tau0, grid, kind, intervals, gaps);
 }
 
 /// Fully overlapping Allan variance (NIST SP 1065 §5.2.4, eq. 11):
@@ -32,8 +34,9 @@ BasicCurve<typename Derived::Scalar> avar(const Eigen::DenseBase<Derived>& data,
 template <class Derived>
 BasicCurve<typename Derived::Scalar> overlapping_avar(const Eigen::DenseBase<Derived>& data, double tau0,
                                                       const TauGrid& grid, DataKind kind = DataKind::rate,
-                                                      const IntervalOptions& intervals = {}) {
-    return detail::statistic_curve<typename Derived::Scalar>(Statistic::oadev, data, tau0, grid, kind, intervals);
+                                                      const IntervalOptions& intervals = {},
+                                                      const GapOptions& gaps = GapOptions::strict()) {
+    return detail::statistic_curve<typename Derived::Scalar>(Statistic::oadev, data, tau0, grid, kind, intervals, gaps);
 }
 
 /// Modified Allan variance (NIST SP 1065 §5.2.5, eq. 15):
@@ -42,16 +45,18 @@ BasicCurve<typename Derived::Scalar> overlapping_avar(const Eigen::DenseBase<Der
 template <class Derived>
 BasicCurve<typename Derived::Scalar> modified_avar(const Eigen::DenseBase<Derived>& data, double tau0,
                                                    const TauGrid& grid, DataKind kind = DataKind::rate,
-                                                   const IntervalOptions& intervals = {}) {
-    return detail::statistic_curve<typename Derived::Scalar>(Statistic::mdev, data, tau0, grid, kind, intervals);
+                                                   const IntervalOptions& intervals = {},
+                                                   const GapOptions& gaps = GapOptions::strict()) {
+    return detail::statistic_curve<typename Derived::Scalar>(Statistic::mdev, data, tau0, grid, kind, intervals, gaps);
 }
 
 /// Time variance (NIST SP 1065 §5.2.6, eq. 17): σ_x²(τ) = (τ²/3)·Mod σ²(τ), in s² for phase data in s and
 /// (u·s)² for rate data in u; TDEV = √ of it. n as modified_avar.
 template <class Derived>
 BasicCurve<typename Derived::Scalar> time_var(const Eigen::DenseBase<Derived>& data, double tau0, const TauGrid& grid,
-                                              DataKind kind = DataKind::rate, const IntervalOptions& intervals = {}) {
-    return detail::statistic_curve<typename Derived::Scalar>(Statistic::tdev, data, tau0, grid, kind, intervals);
+                                              DataKind kind = DataKind::rate, const IntervalOptions& intervals = {},
+                                              const GapOptions& gaps = GapOptions::strict()) {
+    return detail::statistic_curve<typename Derived::Scalar>(Statistic::tdev, data, tau0, grid, kind, intervals, gaps);
 }
 
 }  // namespace allan

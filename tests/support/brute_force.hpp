@@ -29,11 +29,15 @@ struct Accumulator {
     }
 };
 
-// Mean of y_a … y_{a+m−1}; NaN if any is NaN.
-inline double cluster_mean(const Eigen::VectorXd& y, std::int64_t a, std::int64_t m) {
+// Mean of the valid y among y_a … y_{a+m−1}; NaN when fewer than min_valid·m are valid (min_valid = 1:
+// NaN if any is NaN, the strict rule).
+inline double cluster_mean(const Eigen::VectorXd& y, std::int64_t a, std::int64_t m, double min_valid = 1.0) {
     double s = 0;
-    for (std::int64_t k = a; k < a + m; ++k) s += y(k);
-    return s / static_cast<double>(m);
+    std::int64_t valid = 0;
+    for (std::int64_t k = a; k < a + m; ++k)
+        if (!std::isnan(y(k))) s += y(k), ++valid;
+    if (valid == 0 || static_cast<double>(valid) < min_valid * static_cast<double>(m) - 1e-9) return NAN;
+    return s / static_cast<double>(valid);
 }
 
 // The phase points reflected about both ends (SP 1065 §5.2.11); a reflected point is NaN when either of
@@ -104,10 +108,14 @@ inline BruteForce brute_force_phase(Statistic stat, const Eigen::VectorXd& x, do
     return {static_cast<double>(a.sum / static_cast<long double>(a.n)) * scale, a.n};
 }
 
-/// Rate data y at interval tau0, from cluster means (NIST SP 1065 eqs. 10, 16, 19).
-inline BruteForce brute_force_rate(Statistic stat, const Eigen::VectorXd& y, double tau0, std::int64_t m) {
+/// Rate data y at interval tau0, from cluster means (NIST SP 1065 eqs. 10, 16, 19). min_valid < 1: the
+/// tolerant gap policy, a cluster mean of its valid samples when at least that fraction is valid.
+inline BruteForce brute_force_rate(Statistic stat, const Eigen::VectorXd& y, double tau0, std::int64_t m,
+                                   double min_valid = 1.0) {
     using brute_detail::Accumulator;
-    using brute_detail::cluster_mean;
+    auto cluster_mean = [min_valid](const Eigen::VectorXd& v, std::int64_t a, std::int64_t len) {
+        return brute_detail::cluster_mean(v, a, len, min_valid);
+    };
     const std::int64_t n = y.size();
     const double md = static_cast<double>(m), tau = md * tau0;
     Accumulator a;

@@ -16,6 +16,8 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -38,6 +40,8 @@ inline std::int64_t max_cluster_size(Statistic stat, std::int64_t points) {
     return 0;
 }
 
+inline bool hadamard_family(Statistic stat) { return stat == Statistic::hdev || stat == Statistic::ohdev; }
+
 /// EDF of one point: Greenhall & Riley (2003) for the Allan and Hadamard families, SP 1065 Table 7 for TOTDEV.
 inline double edf_of(Statistic stat, int alpha, std::int64_t m, std::int64_t points) {
     switch (stat) {
@@ -52,17 +56,28 @@ inline double edf_of(Statistic stat, int alpha, std::int64_t m, std::int64_t poi
     return 0;
 }
 
-inline bool hadamard_family(Statistic stat) { return stat == Statistic::hdev || stat == Statistic::ohdev; }
+/// The phase points the EDF of a point is computed for. Strict policy: all N_x (gaps are not counted,
+/// as released). Tolerant policy: the valid samples in the terms used, + 1 (rate data), at least one
+/// term's length; TOTDEV's terms reach every sample by reflection, so all its valid samples count.
+template <class Acc>
+std::int64_t edf_points(Statistic stat, const PhaseSeries<Acc>& s, const TermSum<Acc>& t, std::int64_t m) {
+    if (!s.tolerant()) return s.points();
+    if (stat == Statistic::totdev) return std::max(s.samples - s.missing + 1, 2 * m + 1);
+    const bool modified = stat == Statistic::mdev || stat == Statistic::tdev;
+    const std::int64_t one_term = (modified ? m : 1) + m * (hadamard_family(stat) ? 3 : 2);
+    return std::max(t.covered + 1, one_term);
+}
 
 template <class Scalar, class Derived>
 BasicCurve<Scalar> statistic_curve(Statistic stat, const Eigen::DenseBase<Derived>& data, double tau0,
-                                   const TauGrid& grid, DataKind kind, const IntervalOptions& intervals) {
+                                   const TauGrid& grid, DataKind kind, const IntervalOptions& intervals,
+                                   const GapOptions& gaps = GapOptions::strict()) {
     using Acc = typename ScalarTraits<Scalar>::accumulator;
     if (intervals.compute && !(intervals.confidence > 0 && intervals.confidence < 1))
         throw_invalid_argument("the confidence must lie in (0, 1), got " + std::to_string(intervals.confidence));
     if (intervals.compute && intervals.alpha_given && (intervals.alpha < -2 || intervals.alpha > 2))
         throw_invalid_argument("alpha must be one of 2, 1, 0, -1, -2, got " + std::to_string(intervals.alpha));
-    const PhaseSeries<Acc> s = make_phase_series<Acc>(data, tau0, kind);
+    const PhaseSeries<Acc> s = make_phase_series<Acc>(data, tau0, kind, gaps);
 
     BasicCurve<Scalar> curve;
     curve.stat = stat;
@@ -70,6 +85,8 @@ BasicCurve<Scalar> statistic_curve(Statistic stat, const Eigen::DenseBase<Derive
     curve.tau0 = static_cast<Scalar>(tau0);
     curve.samples = s.samples;
     curve.gaps = s.missing;
+    curve.gap_policy = kind == DataKind::rate ? gaps.policy : GapPolicy::strict;
+    curve.min_valid = curve.gap_policy == GapPolicy::tolerant ? gaps.min_valid : 1.0;
     curve.confidence = intervals.compute ? intervals.confidence : 0.0;
 
     const std::vector<std::int64_t> ms = grid.cluster_sizes(max_cluster_size(stat, s.points()));
@@ -109,6 +126,9 @@ BasicCurve<Scalar> statistic_curve(Statistic stat, const Eigen::DenseBase<Derive
         if (hadamard_family(stat)) var /= Acc(3);
         const double tau = static_cast<double>(m) * tau0;
         if (stat == Statistic::tdev) var *= static_cast<Acc>(tau * tau / 3.0);
+        if (!std::isfinite(static_cast<double>(var)))
+            throw_invalid_argument("the " + std::string(to_string(stat)) + " variance at m = " + std::to_string(m) +
+                                   " overflows: the data are too large for double arithmetic; rescale them");
 
         BasicCurvePoint<Scalar> p;
         p.m = m;
@@ -126,7 +146,7 @@ BasicCurve<Scalar> statistic_curve(Statistic stat, const Eigen::DenseBase<Derive
                 p.alpha = id.alpha;
                 p.alpha_method = id.method;
             }
-            const double edf = edf_of(stat, p.alpha, m, s.points());
+            const double edf = edf_of(stat, p.alpha, m, edf_points(stat, s, t, m));
             const ConfidenceInterval ci = chi_square_interval(std::sqrt(static_cast<double>(var)), edf, intervals.confidence);
             p.edf = static_cast<Scalar>(edf);
             p.ci_lo = static_cast<Scalar>(ci.lo);

@@ -33,8 +33,32 @@ struct PhaseSeries {
     std::int64_t missing = 0;        ///< NaN input samples
     double effective_samples = 0;    ///< M of paper eq. 2: valid rate samples (phase: valid points − 1)
 
+    /// Tolerant gap policy (rate data with gaps only): the fraction of a cluster's samples that must be
+    /// valid for its mean to be used. 1 means the strict rule.
+    double min_valid = 1.0;
+
     std::int64_t points() const { return static_cast<std::int64_t>(x.size()); }
     bool has_gaps() const { return missing > 0; }
+    /// Whether terms are formed from cluster means of their valid samples (GapPolicy::tolerant).
+    bool tolerant() const { return kind == DataKind::rate && has_gaps() && min_valid < 1.0; }
+
+    /// Valid rate samples among y_a … y_{b−1} (rate data; b ≤ N).
+    std::int64_t valid_samples(std::int64_t a, std::int64_t b) const {
+        if (!has_gaps()) return b - a;
+        return (b - a) - static_cast<std::int64_t>(gaps_before[b] - gaps_before[a]);
+    }
+
+    /// Tolerant policy: m times the mean of the valid y among y_a … y_{a+m−1} (= x_{a+m} − x_a when none is
+    /// missing, so every normalisation stays that of the strict sums), and whether that mean is usable:
+    /// at least min_valid·m valid samples.
+    Acc cluster_sum(std::int64_t a, std::int64_t m, bool& usable) const {
+        const std::int64_t valid = valid_samples(a, a + m);
+        // The 1e-9 keeps f·m = 9 for f = 0.9, m = 10 from rounding above 9.
+        usable = valid > 0 && static_cast<double>(valid) >= min_valid * static_cast<double>(m) - 1e-9;
+        if (!usable) return Acc(0);
+        const Acc sum = x[static_cast<std::size_t>(a + m)] - x[static_cast<std::size_t>(a)];
+        return valid == m ? sum : sum * static_cast<Acc>(m) / static_cast<Acc>(valid);
+    }
 
     /// Whether the term that uses the phase points first, first+step, …, first+span (a second difference
     /// has span = 2·step) touches only valid samples. Rate data: every y between the end points;
@@ -110,7 +134,10 @@ void cumulative_sum(const Eigen::DenseBase<Derived>& y, Acc mean, Acc* x) {
 /// Builds the working phase series from rate or phase samples at interval tau0 [s].
 /// Throws invalid_argument for empty or too short data, a bad tau0, or an infinite sample.
 template <class Acc, class Derived>
-PhaseSeries<Acc> make_phase_series(const Eigen::DenseBase<Derived>& data, double tau0, DataKind kind) {
+PhaseSeries<Acc> make_phase_series(const Eigen::DenseBase<Derived>& data, double tau0, DataKind kind,
+                                   const GapOptions& gaps = GapOptions::strict()) {
+    if (gaps.policy == GapPolicy::tolerant && !(gaps.min_valid > 0 && gaps.min_valid <= 1))
+        throw_invalid_argument("min_valid must lie in (0, 1], got " + std::to_string(gaps.min_valid));
     if (!(std::isfinite(tau0) && tau0 > 0))
         throw_invalid_argument("tau0 must be finite and positive, got " + std::to_string(tau0) + " s");
     if (data.rows() != 1 && data.cols() != 1)
@@ -128,6 +155,7 @@ PhaseSeries<Acc> make_phase_series(const Eigen::DenseBase<Derived>& data, double
     PhaseSeries<Acc> s;
     s.kind = kind;
     s.samples = n;
+    if (gaps.policy == GapPolicy::tolerant && kind == DataKind::rate) s.min_valid = gaps.min_valid;
     const Acc total = sum_of_valid<Acc>(data, s.missing);
     const std::int64_t valid = n - s.missing;
     if (valid == 0) throw_invalid_argument("every sample is missing (NaN)");
@@ -150,12 +178,12 @@ PhaseSeries<Acc> make_phase_series(const Eigen::DenseBase<Derived>& data, double
     if (s.has_gaps()) {
         // Prefix counts of missing samples: a term's validity is then one or three comparisons.
         s.gaps_before = WorkBuffer<std::uint32_t>(static_cast<std::size_t>(n + 1));
-        std::uint32_t gaps = 0;
+        std::uint32_t so_far = 0;
         for (std::int64_t k = 0; k < n; ++k) {
-            s.gaps_before[static_cast<std::size_t>(k)] = gaps;
-            if (std::isnan(static_cast<Acc>(data(k)))) ++gaps;
+            s.gaps_before[static_cast<std::size_t>(k)] = so_far;
+            if (std::isnan(static_cast<Acc>(data(k)))) ++so_far;
         }
-        s.gaps_before[static_cast<std::size_t>(n)] = gaps;
+        s.gaps_before[static_cast<std::size_t>(n)] = so_far;
     }
     return s;
 }

@@ -21,7 +21,45 @@ template <class Acc>
 struct TermSum {
     Acc sum = 0;         ///< Σ term²
     std::int64_t n = 0;  ///< valid terms
+    /// Tolerant gap policy only: the valid samples in the union of the terms used (for the EDF); else 0.
+    std::int64_t covered = 0;
 };
+
+/// The valid samples in the union of terms [first, first + length) added in ascending order of first
+/// (rate data): each term adds only what lies beyond the coverage so far, so the count is O(1) per term.
+template <class Acc>
+class Coverage {
+public:
+    Coverage(const PhaseSeries<Acc>& s, std::int64_t length) : s_(s), length_(length) {}
+    void add(std::int64_t first) {
+        const std::int64_t from = std::max(first, end_), to = first + length_;
+        if (to > from) covered_ += s_.valid_samples(from, to);
+        end_ = std::max(end_, to);
+    }
+    std::int64_t covered() const { return covered_; }
+
+private:
+    const PhaseSeries<Acc>& s_;
+    std::int64_t length_, end_ = 0, covered_ = 0;
+};
+
+/// Tolerant policy: the difference of the given order of the cluster means of m samples starting at i,
+/// i + m (, i + 2m), times m (ȳ₁ − ȳ₀, or ȳ₂ − 2ȳ₁ + ȳ₀; IEEE Std 952 Annex C form of the Allan and
+/// Hadamard terms); false when a cluster has too few valid samples.
+template <class Acc>
+bool tolerant_difference(const PhaseSeries<Acc>& s, std::int64_t i, std::int64_t m, int order, Acc& d) {
+    bool ok0 = false, ok1 = false, ok2 = false;
+    const Acc c0 = s.cluster_sum(i, m, ok0);
+    const Acc c1 = ok0 ? s.cluster_sum(i + m, m, ok1) : Acc(0);
+    if (!ok0 || !ok1) return false;
+    if (order == 2) {
+        d = c1 - c0;
+        return true;
+    }
+    const Acc c2 = s.cluster_sum(i + 2 * m, m, ok2);
+    d = c2 - Acc(2) * c1 + c0;
+    return ok2;
+}
 
 template <class Acc>
 using ConstMap = Eigen::Map<const Eigen::Matrix<Acc, Eigen::Dynamic, 1>>;
@@ -47,6 +85,18 @@ TermSum<Acc> sum_differences(const PhaseSeries<Acc>& s, std::int64_t m, std::int
     if (!s.has_gaps() && stride == 1) {
         r.n = last + 1;
         r.sum = squared_differences(x, m, r.n, order);
+        return r;
+    }
+    if (s.tolerant()) {
+        Coverage<Acc> coverage(s, order * m);
+        for (std::int64_t i = 0; i <= last; i += stride) {
+            Acc d;
+            if (!tolerant_difference(s, i, m, order, d)) continue;
+            r.sum += d * d;
+            ++r.n;
+            coverage.add(i);
+        }
+        r.covered = coverage.covered();
         return r;
     }
     for (std::int64_t i = 0; i <= last; i += stride) {
@@ -80,6 +130,36 @@ std::vector<TermSum<Acc>> overlapping_sums_all(const PhaseSeries<Acc>& s, const 
     return out;
 }
 
+/// Tolerant policy, modified Allan variance: term j = Σ_{i=j}^{j+m−1} m(ȳ_{i+m} − ȳ_i) over the cluster
+/// means ȳ_i of m samples from i (SP 1065 eq. 15 written with cluster means), used when all m inner
+/// differences are; the inner differences and a count of unusable ones are prefix-summed, so O(N) per m.
+template <class Acc>
+TermSum<Acc> sum_modified_tolerant(const PhaseSeries<Acc>& s, std::int64_t m) {
+    TermSum<Acc> r;
+    const std::int64_t inner = s.points() - 2 * m;  // i = 0 … N_x − 2m − 1
+    const std::int64_t last = s.points() - 3 * m;
+    if (last < 0 || inner <= 0) return r;
+    WorkBuffer<Acc> d(static_cast<std::size_t>(inner));
+    std::vector<std::int64_t> bad_before(static_cast<std::size_t>(inner + 1), 0);
+    for (std::int64_t i = 0; i < inner; ++i) {
+        Acc v = 0;
+        const bool ok = tolerant_difference(s, i, m, 2, v);
+        d[static_cast<std::size_t>(i)] = ok ? v : Acc(0);
+        bad_before[static_cast<std::size_t>(i + 1)] = bad_before[static_cast<std::size_t>(i)] + (ok ? 0 : 1);
+    }
+    const PrefixSum<Acc> sums(d.data(), inner);
+    Coverage<Acc> coverage(s, 3 * m);
+    for (std::int64_t j = 0; j <= last; ++j) {
+        if (bad_before[static_cast<std::size_t>(j + m)] != bad_before[static_cast<std::size_t>(j)]) continue;
+        const Acc t = sums.range(j, j + m);
+        r.sum += t * t;
+        ++r.n;
+        coverage.add(j);
+    }
+    r.covered = coverage.covered();
+    return r;
+}
+
 /// Modified Allan variance terms (NIST SP 1065 eq. 15): Σ_{i=j}^{j+m−1} (x_{i+2m} − 2x_{i+m} + x_i) for
 /// j = 0 … N_x − 3m, each as D3 − 2·D2 + D1 of three adjacent range sums of m points.
 template <class Acc>
@@ -98,6 +178,7 @@ TermSum<Acc> sum_modified(const PhaseSeries<Acc>& s, const PrefixSum<Acc>& prefi
         r.sum = (range_sums(2) - Acc(2) * range_sums(1) + range_sums(0)).squaredNorm();
         return r;
     }
+    if (s.tolerant()) return sum_modified_tolerant(s, m);
     for (std::int64_t j = 0; j <= last; ++j) {
         if (!s.span_valid(j, 3 * m - 1)) continue;
         const Acc d1 = prefix.range(j, j + m), d2 = prefix.range(j + m, j + 2 * m), d3 = prefix.range(j + 2 * m, j + 3 * m);
@@ -121,6 +202,7 @@ PhaseSeries<Acc> reflect_both_ends(const PhaseSeries<Acc>& s) {
     e.missing = s.missing;
     e.to_variance = s.to_variance;
     e.effective_samples = s.effective_samples;
+    e.min_valid = s.min_valid;
     e.x = WorkBuffer<Acc>(static_cast<std::size_t>(nx + 2 * pad));
     auto at = [&](std::int64_t k) { return s.x[static_cast<std::size_t>(k)]; };
     for (std::int64_t j = 1; j <= pad; ++j) e.x[static_cast<std::size_t>(pad - j)] = Acc(2) * at(0) - at(j);
@@ -167,6 +249,15 @@ TermSum<Acc> sum_total(const PhaseSeries<Acc>& reflected, std::int64_t nx, std::
         r.n = nx - 2;
         r.sum = squared_differences(x + first, m, r.n, 2);
         return r;
+    }
+    if (reflected.tolerant()) {
+        for (std::int64_t i = first; i < first + nx - 2; ++i) {
+            Acc d;
+            if (!tolerant_difference(reflected, i, m, 2, d)) continue;
+            r.sum += d * d;
+            ++r.n;
+        }
+        return r;  // covered stays 0: TOTDEV's EDF takes the valid samples of the whole record
     }
     for (std::int64_t i = first; i < first + nx - 2; ++i) {
         if (!reflected.term_valid(i, m, 2 * m)) continue;
