@@ -4,6 +4,7 @@
 // predictive check (`--check K`) → the PSD view; a table or JSON, and optionally the Allan and PSD plots as SVG.
 
 #include "commands.hpp"
+#include "gap_options.hpp"
 #include "json_output.hpp"
 #include "progress.hpp"
 #include "solution_options.hpp"
@@ -44,6 +45,7 @@ struct AnalyzeOptions {
     std::string unit = "auto";
     std::string plot, psd_plot;
     bool json = false;
+    GapChoice gaps;
 };
 
 struct AxisAnalysis {
@@ -103,7 +105,8 @@ AxisAnalysis analyse_axis(const std::string& name, const Eigen::VectorXd& errors
                           const AnalyzeOptions& o, const std::optional<Model>& start, Progress& progress) {
     AxisAnalysis a{name, {}, {}, {}, std::nullopt};
     progress.update(name + ": Allan deviation");
-    a.curve = statistic_curve(Statistic::oadev, errors, tau0, grid, DataKind::rate, IntervalOptions::at(o.ci));
+    a.curve = statistic_curve(Statistic::oadev, errors, tau0, grid, DataKind::rate, IntervalOptions::at(o.ci),
+                              gap_options(o.gaps, DataKind::rate));
     FitOptions options;
     options.tau0 = tau0;
     options.bootstrap = o.bootstrap;
@@ -135,6 +138,7 @@ nlohmann::json analysis_json(const AnalyzeOptions& o, const SolutionErrors& read
         series.push_back({{"name", a.name},
                           {"samples", a.curve.samples},
                           {"gaps", a.curve.gaps},
+                          {"gap_rule", gaps_json(a.curve, 0)},
                           {"points", curve_points_json(a.curve)},
                           {"fit", fit_json(a.name, a.curve, a.fit, a.check ? &*a.check : nullptr)},
                           {"psd",
@@ -179,6 +183,11 @@ void print_accuracy(const AnalyzeOptions& o, const SolutionErrors& read, const D
                 static_cast<long long>(s.epochs), s.grid.tau0, static_cast<long long>(s.gaps),
                 static_cast<long long>(s.filtered), static_cast<long long>(read.file.skipped), ref.c_str(),
                 s.reference.lat, s.reference.lon, s.reference.h);
+    if (s.gaps > 0)
+        std::printf("#   gaps in the Allan terms: %s\n",
+                    o.gaps.policy == "strict" ? "strict (a term only if all its epochs are valid)"
+                                              : ("tolerant (a cluster mean of its valid epochs when at least " +
+                                                 std::to_string(o.gaps.min_valid).substr(0, 4) + " of them are)").c_str());
     std::printf("\naccuracy [%s]       mean        std        rms   max|err|\n", u.name.c_str());
     const io::AxisStatistics* stats[] = {&st.e, &st.n, &st.u};
     const char* names[] = {"E", "N", "U"};
@@ -310,6 +319,7 @@ void add_analyze_command(CLI::App& app) {
     cmd->add_option("--plot", o->plot, "write the Allan deviation plot (SVG) to this file");
     cmd->add_option("--psd-plot", o->psd_plot, "write the PSD plot (SVG) to this file");
     cmd->add_flag("--json", o->json, "print JSON instead of the tables");
+    add_gap_options(*cmd, o->gaps, false);
     cmd->callback([o] { run_analyze(*o); });
 }
 

@@ -1,6 +1,7 @@
 // `allan dev`: the deviation of each selected column of a text series, as a table or as JSON.
 
 #include "commands.hpp"
+#include "gap_options.hpp"
 #include "json_output.hpp"
 #include "series_input.hpp"
 
@@ -31,12 +32,14 @@ struct DevOptions {
     std::optional<int> alpha;  // fixed noise type instead of identifying it
     bool json = false;
     bool tau0_given = false, columns_given = false, kind_given = false;
+    GapChoice gaps;
 };
 
-Curve compute(const DevOptions& o, const Eigen::VectorXd& data, const TauGrid& grid) {
+Curve compute(const DevOptions& o, Eigen::VectorXd data, const TauGrid& grid, std::int64_t& filled) {
     const DataKind kind = o.kind == "phase" ? DataKind::phase : DataKind::rate;
     const IntervalOptions intervals = o.alpha ? IntervalOptions::with_alpha(*o.alpha, o.ci) : IntervalOptions::at(o.ci);
-    return statistic_curve(parse_statistic(o.stat), data, o.tau0, grid, kind, intervals);
+    filled = apply_fill(o.gaps, kind, data);
+    return statistic_curve(parse_statistic(o.stat), data, o.tau0, grid, kind, intervals, gap_options(o.gaps, kind));
 }
 
 const char* short_name(NoiseIdMethod method) {
@@ -59,24 +62,28 @@ std::string format_row(const CurvePoint& p) {
     return line;
 }
 
-void print_table(const DevOptions& o, const std::vector<std::string>& names, const std::vector<Curve>& curves) {
+void print_table(const DevOptions& o, const std::vector<std::string>& names, const std::vector<Curve>& curves,
+                 const std::vector<std::int64_t>& filled) {
     std::cout << "# allan dev: stat=" << o.stat << " kind=" << o.kind << " tau0=" << o.tau0 << " s  confidence=" << o.ci
               << "  input=" << o.input << "\n";
     for (std::size_t s = 0; s < curves.size(); ++s) {
         const Curve& c = curves[s];
-        std::cout << "# series " << names[s] << ": " << c.samples << " samples, " << c.gaps << " missing\n"
+        std::cout << "# series " << names[s] << ": " << c.samples << " samples, " << c.gaps << " missing";
+        if (c.gaps > 0 || filled[s] > 0) std::cout << ", gaps " << gaps_text(c, filled[s]);
+        std::cout << "\n"
                   << "#          m         tau [s]           ci_lo             dev           ci_hi  alpha id       "
                      "    edf          n  eq.2 [%]\n";
         for (const CurvePoint& p : c) std::cout << format_row(p);
     }
 }
 
-void print_json(const DevOptions& o, const std::vector<std::string>& names, const std::vector<Curve>& curves) {
+void print_json(const DevOptions& o, const std::vector<std::string>& names, const std::vector<Curve>& curves,
+                const std::vector<std::int64_t>& filled) {
     nlohmann::json series = nlohmann::json::array();
     for (std::size_t s = 0; s < curves.size(); ++s) {
         const nlohmann::json points = curve_points_json(curves[s]);
         series.push_back({{"name", names[s]}, {"samples", curves[s].samples}, {"gaps", curves[s].gaps},
-                          {"points", points}});
+                          {"gap_rule", gaps_json(curves[s], filled[s])}, {"points", points}});
     }
     const nlohmann::json out = {
         {"stat", o.stat}, {"kind", o.kind}, {"tau0", o.tau0}, {"confidence", o.ci}, {"series", series}};
@@ -94,18 +101,20 @@ void run(const DevOptions& given) {
     if (loaded.from_solution) o.kind = "rate";
     std::vector<std::string> names;
     std::vector<Curve> curves;
+    std::vector<std::int64_t> filled;
     for (const NamedSeries& s : loaded.series) {
         names.push_back(s.name);
         try {
-            curves.push_back(compute(o, s.values, grid));
+            filled.push_back(0);
+            curves.push_back(compute(o, s.values, grid, filled.back()));
         } catch (const invalid_argument& e) {
             throw invalid_argument(o.input + ", " + (loaded.from_solution ? "series " : "column ") + s.name + ": " + e.what());
         }
     }
     if (o.json)
-        print_json(o, names, curves);
+        print_json(o, names, curves, filled);
     else
-        print_table(o, names, curves);
+        print_table(o, names, curves, filled);
 }
 
 }  // namespace
@@ -130,6 +139,7 @@ void add_dev_command(CLI::App& app) {
     dev->add_option("--alpha", o->alpha, "use this noise type S_y ~ f^alpha (2 … -2) for every interval instead of identifying it")
         ->check(CLI::Range(-2, 2));
     dev->add_flag("--json", o->json, "print JSON instead of a table");
+    add_gap_options(*dev, o->gaps);
     dev->callback([o, dev] {
         o->tau0_given = dev->count("--tau0") > 0;
         o->columns_given = dev->count("--column") + dev->count("--columns") > 0;

@@ -3,6 +3,7 @@
 // for several series of one structure their repeatability (Niu et al. 2013, Tables 4–5).
 
 #include "commands.hpp"
+#include "gap_options.hpp"
 #include "json_output.hpp"
 #include "progress.hpp"
 #include "series_input.hpp"
@@ -42,6 +43,7 @@ struct FitCommandOptions {
     std::uint64_t seed = 1;
     bool json = false;
     bool tau0_given = false, columns_given = false, kind_given = false;
+    GapChoice gaps;
 };
 
 struct Fitted {
@@ -102,7 +104,13 @@ void run_fit(const FitCommandOptions& o) {
         for (const NamedSeries& s : loaded.series) {
             const std::string name = o.inputs.size() > 1 ? input + ":" + s.name : s.name;
             try {
-                Fitted f{name, statistic_curve(parse_statistic(o.stat), s.values, loaded.tau0, grid, kind), {}, std::nullopt};
+                Eigen::VectorXd values = s.values;
+                apply_fill(o.gaps, kind, values);
+                Fitted f{name,
+                         statistic_curve(parse_statistic(o.stat), values, loaded.tau0, grid, kind, IntervalOptions{},
+                                         gap_options(o.gaps, kind)),
+                         {},
+                         std::nullopt};
                 FitOptions options;
                 options.tau0 = kind == DataKind::rate ? loaded.tau0 : 0.0;
                 options.bootstrap = o.bootstrap;
@@ -171,6 +179,7 @@ void add_fit_command(CLI::App& app) {
                     "envelope (K >= 20; default 0: no check)");
     cmd->add_option("--seed", o->seed, "seed of the bootstrap and predictive-check series (default 1)");
     cmd->add_flag("--json", o->json, "print JSON instead of a table");
+    add_gap_options(*cmd, o->gaps);
     cmd->callback([o, cmd] {
         o->tau0_given = cmd->count("--tau0") > 0;
         o->columns_given = cmd->count("--columns") > 0;
