@@ -5,10 +5,12 @@
 #include <allan/io/nmea.hpp>
 
 #include "support/reference.hpp"
+#include "support/ubx_frame.hpp"
 
 #include <gtest/gtest.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <string>
@@ -204,8 +206,6 @@ TEST(Nmea, ErrorsNameLineAndColumn) {
                  "bad latitude");
     expect_error(r + sentence("GPGGA,160002.00,3606.2180069,N,14005.1791604,E,5,11,1.1,32.0.72,M,38.037,M,0.0,"), 2,
                  58, "bad GGA altitude: '32.0.72'");
-    expect_error(r + sentence("GPGGA,160002.00,3606.2180069,N,14005.1791604,E,5,11,1.1,32.072,M,,M,0.0,"), 2, 67,
-                 "empty GGA geoid separation");
     expect_error(r + sentence("GPGGA,160002.00,3606.2180069,N,14005.1791604,X,5,11,1.1,32.072,M,38.037,M,0.0,"), 2, 47,
                  "bad hemisphere 'X'");
     expect_error(r + sentence("GPGGA,160002.00,3606.2180069,N,14005.1791604,E,5,11,1.1,32.072,F,38.037,M,0.0,"), 2, 65,
@@ -229,13 +229,124 @@ TEST(Nmea, ErrorsNameLineAndColumn) {
                  "GPGGA has 10 field(s), at least 12 expected");
     expect_error(r + "$GNGGA,160002.00,3606.2180069,N\n", 2, 32, "GNGGA has 3 field(s)");
     expect_error("$GPRMC,160002.00,A,3606.2180069,N,14005.1791604,E\n" + kGga, 1, 50, "GPRMC has 6 field(s)");
-    // Not NMEA at all, no GGA, no date, binary.
-    expect_error(r + "  hello\n", 2, 3, "not an NMEA sentence");
+    // No GGA, no date. (Other text and binary bytes are no longer errors: see PassesOverAndCountsWhatIsNotNmea.)
     expect_error(r, 0, 0, "no GGA sentence");
     expect_error("", 0, 0, "no GGA sentence");
     expect_error(r + sentence("GPGGA,160004.00,,,,,0,00,99.9,,,,,,"), 0, 0, "no GGA sentence with a fix");
     expect_error("\n" + kGga + "\n" + kGga + "\n", 2, 0, "no RMC sentence");
-    expect_error(r + kGga + "\n" + std::string("\x1f\x8b\0\0", 4), 3, 0, "binary");
+    expect_error(r + "hello\n" + std::string("\x1f\x8b\0\0", 4), 0, 0,
+                 "no GGA sentence, nor GNS (skipped: 1 line of other text, 1 run of binary data)");
+    expect_error(r + sentence("GPGNS,160002.00,3606.2180069,N,14005.1791604,E,AX,11,1.1,32.072,38.037,,"), 2, 49,
+                 "bad GNS mode 'AX'");
+    expect_error(r + sentence("GPZDA,160002.00,31,02,2024,00,00"), 2, 18, "ZDA date out of range: '31,02,2024'");
+}
+
+// f.skip_counts as a map, for comparison.
+std::map<std::string, std::int64_t> counts(const SolutionFile& f) {
+    std::map<std::string, std::int64_t> m;
+    for (const auto& s : f.skip_counts) m[s.reason] = s.count;
+    return m;
+}
+
+// A GGA at hh:mm:ss UTC, latitude 36°06.218' + k·0.0001', with the given quality, altitude and separation.
+std::string gga(const std::string& talker, const std::string& time, int k, int quality = 4, const std::string& sep = "38.037",
+                const std::string& sep_unit = "M") {
+    char lat[32];
+    std::snprintf(lat, sizeof lat, "3606.%04d", 2180 + k);
+    return sentence(talker + "GGA," + time + "," + lat + ",N,14005.1791604,E," + std::to_string(quality) +
+                    ",11,1.1,32.072,M," + sep + "," + sep_unit + ",0.0,");
+}
+
+TEST(Nmea, PassesOverAndCountsWhatIsNotNmea) {
+    // A u-blox style log: a comment, binary bytes before a sentence on the same line, two UBX frames (one
+    // whose payload holds a newline and text that looks like a sentence), other text, a sentence cut off by
+    // binary bytes, a bad checksum.
+    const std::string payload = std::string("ab\n$GPGGA,fake*00\n");
+    const std::string text = "# gpsd test log\n" + kRmc + "\r\n" + std::string("\x01\x02\0junk\xff", 8) + gga("GP", "160002.00", 0) +
+                             "\r\n" + allan::test::ubx_frame(0x01, 0x07, payload) + allan::test::ubx_frame(0x0A, 0x04, "") +
+                             "\n" + "receiver restarted\n" + "$GPGGA,160003.00,3606" + std::string("\0\x01", 2) +
+                             gga("GN", "160004.00", 4) + "\n" + gga("GP", "160005.00", 5).substr(0, 10) + "9" +
+                             gga("GP", "160005.00", 5).substr(11) + "\n";
+    const SolutionFile f = parse_nmea(text, "ublox.nmea");
+    ASSERT_EQ(f.epochs.size(), 2u);
+    EXPECT_EQ(f.epochs[0].line, 3);
+    EXPECT_DOUBLE_EQ(f.epochs[0].a, 36.0 + 6.218 / 60.0);
+    EXPECT_EQ(f.epochs[0].time, seconds_since_gps_epoch(2019, 8, 27, 16, 0, 2.0));
+    // Lines are counted by '\n' bytes, also those inside the frames (payload, and maybe a checksum byte).
+    const std::size_t at = text.find("$GNGGA");
+    EXPECT_EQ(f.epochs[1].line, 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+    EXPECT_DOUBLE_EQ(f.epochs[1].a, 36.0 + 6.2184 / 60.0);
+    EXPECT_EQ(f.epochs[1].time, seconds_since_gps_epoch(2019, 8, 27, 16, 0, 4.0));
+    EXPECT_EQ(counts(f), (std::map<std::string, std::int64_t>{{"comment lines", 1},
+                                                             {"runs of binary data", 2},
+                                                             {"UBX frames", 2},
+                                                             {"lines of other text", 1},
+                                                             {"truncated sentences", 1},
+                                                             {"bad checksums", 1}}));
+    EXPECT_EQ(f.skipped, 2);  // the truncated sentence and the bad checksum could have been positions
+    EXPECT_EQ(allan::io::skipped_summary(f).substr(0, 38), "1 comment line, 2 runs of binary data,");
+    EXPECT_TRUE(f.notes.empty());
+}
+
+TEST(Nmea, ZdaDatesGnsTalkersAndRepeatedEpochs) {
+    // Dated by ZDA only (before and across midnight); GNS mode indicators → GGA quality; every talker;
+    // a GNS with the time of the GGA before it is the same epoch.
+    const std::string text = gga("QZ", "235958.00", 0, 1) + "\n" + sentence("GPZDA,235958.00,31,12,2023,00,00") + "\n" +
+                             sentence("GNGNS,235959.00,3606.2181,N,14005.1791604,E,RNN,12,0.8,32.072,38.037,1.0,0001") +
+                             "\n" + sentence("GAGNS,235959.00,3606.2189,N,14005.1791604,E,AF,12,0.8,32.0,38.0,,") + "\n" +
+                             sentence("GBGNS,000000.00,3606.2182,N,14005.1791604,E,NNF,12,0.8,32.072,38.037,,") + "\n" +
+                             sentence("BDGNS,000001.00,3606.2183,N,14005.1791604,E,NA,12,0.8,32.072,38.037,,") + "\n" +
+                             sentence("GLGNS,000002.00,3606.2184,N,14005.1791604,E,NN,12,0.8,32.072,38.037,,") + "\n" +
+                             gga("GA", "000003.00", 5, 2) + "\n" + sentence("GPZDA,,,,,,") + "\n";
+    const SolutionFile f = parse_nmea(text, "zda.nmea");
+    ASSERT_EQ(f.epochs.size(), 5u);
+    EXPECT_EQ(f.epochs[0].time, seconds_since_gps_epoch(2023, 12, 31, 23, 59, 58));  // before the first ZDA
+    EXPECT_EQ(f.epochs[1].time, seconds_since_gps_epoch(2023, 12, 31, 23, 59, 59));
+    EXPECT_EQ(f.epochs[2].time, seconds_since_gps_epoch(2024, 1, 1, 0, 0, 0));  // across midnight
+    EXPECT_EQ(f.epochs[4].time, seconds_since_gps_epoch(2024, 1, 1, 0, 0, 3));
+    EXPECT_EQ(f.epochs[0].quality, 1);
+    EXPECT_EQ(f.epochs[1].quality, 4);  // R: RTK fixed
+    EXPECT_EQ(f.epochs[2].quality, 5);  // F: float
+    EXPECT_EQ(f.epochs[3].quality, 1);  // A: autonomous
+    EXPECT_EQ(f.epochs[4].quality, 2);
+    EXPECT_DOUBLE_EQ(f.epochs[1].a, 36.0 + 6.2181 / 60.0);
+    EXPECT_DOUBLE_EQ(f.epochs[1].c, 32.072 + 38.037);
+    EXPECT_EQ(f.epochs[1].satellites, 12);
+    EXPECT_DOUBLE_EQ(f.epochs[3].a, 36.0 + 6.2183 / 60.0);
+    EXPECT_EQ(f.epochs[3].line, 6);
+    EXPECT_EQ(counts(f), (std::map<std::string, std::int64_t>{{"repeated epochs", 1}, {"sentences without a fix", 1}}));
+    EXPECT_EQ(f.skipped, 2);
+}
+
+TEST(Nmea, EmptySeparationMeansTheAltitudeIsTheHeightSaidOnce) {
+    const std::string text = kRmc + "\n" + gga("GN", "160002.00", 0, 4, "", "") + "\n" + gga("GN", "160003.00", 0, 4, "", "M") + "\n" +
+                             sentence("GNGNS,160004.00,3606.2180,N,14005.1791604,E,R,12,0.8,69.5,,,") + "\n";
+    const SolutionFile f = parse_nmea(text, "s");
+    ASSERT_EQ(f.epochs.size(), 3u);
+    EXPECT_DOUBLE_EQ(f.epochs[0].c, 32.072);
+    EXPECT_DOUBLE_EQ(f.epochs[1].c, 32.072);
+    EXPECT_DOUBLE_EQ(f.epochs[2].c, 69.5);
+    ASSERT_EQ(f.notes.size(), 1u);
+    EXPECT_NE(f.notes[0].find("geoid separation"), std::string::npos) << f.notes[0];
+    EXPECT_TRUE(parse_nmea(kRmc + "\n" + kGga + "\n", "s").notes.empty());
+}
+
+TEST(Nmea, DateOption) {
+    // No RMC or ZDA: the option dates the first epoch, and the others follow it across midnight; with RMCs
+    // present the option wins (a receiver's dates can be wrong after a week rollover).
+    const std::string text = gga("GP", "235959.00", 0) + "\n" + gga("GP", "000000.00", 1) + "\n" + gga("GP", "120000.00", 2) +
+                             "\n" + gga("GP", "235959.00", 3) + "\n" + gga("GP", "000001.00", 4) + "\n";
+    const SolutionFile f = parse_nmea(text, "s", allan::io::NmeaOptions{"2024-02-28"});
+    ASSERT_EQ(f.epochs.size(), 5u);
+    EXPECT_EQ(f.epochs[0].time, seconds_since_gps_epoch(2024, 2, 28, 23, 59, 59));
+    EXPECT_EQ(f.epochs[1].time, seconds_since_gps_epoch(2024, 2, 29, 0, 0, 0));
+    EXPECT_EQ(f.epochs[3].time, seconds_since_gps_epoch(2024, 2, 29, 23, 59, 59));
+    EXPECT_EQ(f.epochs[4].time, seconds_since_gps_epoch(2024, 3, 1, 0, 0, 1));
+    EXPECT_EQ(parse_nmea(kRmc + "\n" + kGga + "\n", "s", {"2000-01-02"}).epochs.at(0).time,
+              seconds_since_gps_epoch(2000, 1, 2, 16, 0, 2.0));
+    expect_error(text, 1, 0, "give the UTC date");
+    for (const char* bad : {"2024-2-28", "2024-02-30", "28.02.2024", "1979-12-31"})
+        EXPECT_THROW(parse_nmea(text, "s", {bad}), allan::invalid_argument) << bad;
 }
 
 TEST(Nmea, MissingFile) {

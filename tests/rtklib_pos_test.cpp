@@ -287,8 +287,22 @@ TEST(RtklibPos, FormatOverrideWithoutHeader) {
     for (std::string l; std::getline(in, l);) rows += (l.empty() || l[0] == '%') ? "%\n" : l + "\n";
     expect_same_epochs(parse_rtklib_pos(text, "x"), parse_rtklib_pos(rows, "x", RtklibFormat::llh));
 
-    // An override beats the header's form; the title still gives the separator and time system.
-    const SolutionFile enu = parse_rtklib_pos(text, "x", RtklibFormat::enu);
+    // A named form that the column titles contradict is refused, naming both (issue 14: degrees read as
+    // metres); one that agrees is accepted; without titles the named form is taken as given.
+    for (const RtklibFormat named : {RtklibFormat::enu, RtklibFormat::xyz}) {
+        try {
+            parse_rtklib_pos(text, "x", named);
+            ADD_FAILURE() << "a latitude/longitude file read as another form";
+        } catch (const allan::parse_error& e) {
+            const std::string what = e.what();
+            EXPECT_NE(what.find(named == RtklibFormat::enu ? "format rtklib-enu was named" : "format rtklib-xyz was named"),
+                      std::string::npos) << what;
+            EXPECT_NE(what.find("latitude(deg) (rtklib-llh)"), std::string::npos) << what;
+            EXPECT_GT(e.line(), 0) << what;
+        }
+    }
+    EXPECT_EQ(parse_rtklib_pos(text, "x", RtklibFormat::llh).epochs.size(), 3600u);
+    const SolutionFile enu = parse_rtklib_pos(rows, "x", RtklibFormat::enu);
     EXPECT_EQ(enu.format, "rtklib-enu");
     EXPECT_EQ(enu.kind, PositionKind::enu);
     EXPECT_EQ(enu.epochs.size(), 3600u);

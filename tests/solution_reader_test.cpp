@@ -10,9 +10,11 @@
 #include "support/pbo_sample.hpp"
 #include "support/reference.hpp"
 #include "support/scratch.hpp"
+#include "support/ubx_frame.hpp"
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <fstream>
 #include <optional>
 #include <string>
@@ -93,6 +95,80 @@ TEST(SolutionReader, GenericTableOfTimeAndEcef) {
     EXPECT_THROW(read_solution(path, "table:xyz:1,2,3,0"), allan::invalid_argument);
 }
 
+// "$" + body + "*hh".
+std::string sentence(const std::string& body) {
+    unsigned sum = 0;
+    for (char c : body) sum ^= static_cast<unsigned char>(c);
+    char hex[4];
+    std::snprintf(hex, sizeof hex, "%02X", sum);
+    return "$" + body + "*" + hex + "\r\n";
+}
+
+// A NAV-TIMEGPS (week 2100) and a NAV-PVT with a 3D fix at iTOW [ms], latitude 36.1°, longitude 140.08°.
+std::string ubx_epoch(std::uint32_t itow) {
+    using allan::test::ubx_frame;
+    using allan::test::UbxPayload;
+    return ubx_frame(0x01, 0x20, UbxPayload(16).u4(0, itow).i2(8, 2100).u1(11, 0x07).bytes()) +
+           ubx_frame(0x01, 0x07, UbxPayload(92).u4(0, itow).u1(20, 3).u1(21, 0x01).i4(24, 1400800000).i4(28, 361000000).i4(32, 70000).bytes());
+}
+
+TEST(SolutionReader, UbxDetectedAndPreferredToTheNmeaBesideIt) {
+    const std::string rmc = sentence("GPRMC,000001.00,A,3606.0000,N,14004.8000,E,0.0,0.0,010520,,,A");
+    const std::string gga = sentence("GPGGA,000001.00,3606.0000,N,14004.8000,E,1,08,1.0,30.0,M,40.0,M,,");
+    const std::string gga2 = sentence("GPGGA,000002.00,3606.0000,N,14004.8000,E,1,08,1.0,30.0,M,40.0,M,,");
+    const std::string path = write("mixed.ubx", ubx_epoch(1000) + rmc + gga + ubx_epoch(2000) + gga2);
+    const SolutionFile u = read_solution(path);
+    EXPECT_EQ(u.format, "ubx-nav-pvt");
+    ASSERT_EQ(u.epochs.size(), 2u);
+    EXPECT_EQ(u.epochs[1].time, 2100 * 604800.0 + 2.0);
+    EXPECT_NEAR(u.epochs[0].a, 36.1, 1e-12);
+    ASSERT_EQ(u.notes.size(), 1u);
+    EXPECT_NE(u.notes[0].find("2 NMEA GGA/GNS sentence(s)"), std::string::npos) << u.notes[0];
+    EXPECT_EQ(read_solution(path, "ubx").epochs.size(), 2u);
+    // Named nmea: the sentences, with the UBX frames passed over and counted.
+    const SolutionFile n = read_solution(path, "nmea");
+    EXPECT_EQ(n.format, "nmea");
+    ASSERT_EQ(n.epochs.size(), 2u);
+    EXPECT_EQ(n.epochs[0].time, seconds_since_gps_epoch(2020, 5, 1, 0, 0, 1));
+    EXPECT_EQ(skipped_summary(n), "4 UBX frames");
+    EXPECT_TRUE(is_solution_file(path));
+    // UBX frames without positions are UBX to the detector, and the UBX reader says what is missing.
+    const std::string other = write("other.ubx", allan::test::ubx_frame(0x0A, 0x04, std::string(40, 'v')));
+    EXPECT_TRUE(is_solution_file(other));
+    try {
+        read_solution(other);
+        ADD_FAILURE() << "no error";
+    } catch (const allan::parse_error& e) {
+        EXPECT_NE(std::string(e.what()).find("no UBX position frame"), std::string::npos) << e.what();
+    }
+}
+
+TEST(SolutionReader, NmeaAfterBinaryBytesAndTheDateOption) {
+    // A GGA after binary bytes on its line is still NMEA; a log without RMC/ZDA takes the date option.
+    const std::string path = write("binary.nmea", std::string("\x01\x00\xfe", 3) +
+                                                      sentence("GNGGA,120000.00,3606.0000,N,14004.8000,E,4,08,1.0,30.0,M,40.0,M,,") +
+                                                      sentence("GNGGA,120001.00,3606.0000,N,14004.8000,E,4,08,1.0,30.0,M,40.0,M,,"));
+    EXPECT_THROW(read_solution(path), allan::parse_error);  // no date
+    const SolutionFile f = read_solution(path, "auto", SolutionReadOptions{"2021-03-04"});
+    EXPECT_EQ(f.format, "nmea");
+    ASSERT_EQ(f.epochs.size(), 2u);
+    EXPECT_EQ(f.epochs[0].time, seconds_since_gps_epoch(2021, 3, 4, 12, 0, 0));
+    EXPECT_EQ(skipped_summary(f), "1 run of binary data");
+    EXPECT_THROW(read_solution(path, "nmea", SolutionReadOptions{"2021-13-04"}), allan::invalid_argument);
+}
+
+TEST(SolutionReader, NamedRtklibFormatContradictingTheTitlesIsRefused) {
+    const std::string llh = example_data_path("madoca_malib_tsukuba_2024/MALIB_OSS_data_obsnav_240822-1100.pp.pos");
+    try {
+        read_solution(llh, "rtklib-xyz");
+        ADD_FAILURE() << "degrees read as metres";
+    } catch (const allan::parse_error& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("format rtklib-xyz was named, but the column titles say latitude"), std::string::npos) << what;
+    }
+    EXPECT_EQ(read_solution(llh, "rtklib-llh").format, "rtklib-llh");
+}
+
 TEST(SolutionReader, ReferenceFiles) {
     // GSI: the row of the epoch's UTC date. 2019-08-27 16:00 (the CLAS session) → that day's F3 row.
     const double t = seconds_since_gps_epoch(2019, 8, 27, 16, 0, 20);
@@ -112,3 +188,11 @@ TEST(SolutionReader, ReferenceFiles) {
 }
 
 }  // namespace
+
+TEST(SolutionReader, SkippedSummaryReadsOneInTheSingular) {
+    allan::io::SolutionFile f;
+    f.skip_counts = {{"comment lines", 1}, {"runs of binary data", 2}, {"UBX frames with a bad checksum", 1},
+                     {"epochs without a fix", 1}};
+    EXPECT_EQ(allan::io::skipped_summary(f),
+              "1 comment line, 2 runs of binary data, 1 UBX frame with a bad checksum, 1 epoch without a fix");
+}

@@ -283,6 +283,22 @@ std::string separator_name(char c) {
     return std::string("'") + c + "'";
 }
 
+const char* format_name(Layout l) {
+    return l == Layout::xyz ? "rtklib-xyz" : l == Layout::enu ? "rtklib-enu" : "rtklib-llh";
+}
+
+// A format the caller names must agree with the file's column titles: an override that read degrees as
+// metres would give nonsense without a word (issue 14, item 8).
+void check_named_format(RtklibFormat format, std::string_view line, const std::string& source, std::int64_t line_no) {
+    const std::optional<Title> t = find_title(line);
+    if (format == RtklibFormat::detect || !t) return;
+    const Layout named = format == RtklibFormat::xyz ? Layout::xyz : format == RtklibFormat::enu ? Layout::enu : Layout::llh_deg;
+    if (std::string_view(format_name(named)) == format_name(t->layout)) return;
+    fail(source, line_no, t->column,
+         std::string("format ") + format_name(named) + " was named, but the column titles say " + layout_name(t->layout) +
+             " (" + format_name(t->layout) + ")");
+}
+
 // Handles one `%` line: the column titles and the ref pos; everything else is a comment.
 void header_line(std::string_view line, Header& h, SolutionFile& out, const std::string& source, std::int64_t line_no) {
     if (const std::optional<Title> t = find_title(line)) {
@@ -336,6 +352,7 @@ SolutionFile parse_rtklib_pos(const std::string& text, const std::string& source
         if (first == line.size()) continue;
         if (line[first] == '%') {
             header_line(line, h, out, source, line_no);
+            check_named_format(format, line, source, line_no);
             continue;
         }
 

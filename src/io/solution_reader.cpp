@@ -5,6 +5,7 @@
 #include <allan/io/rtklib_pos.hpp>
 #include <allan/io/solution_reader.hpp>
 #include <allan/io/text_series.hpp>
+#include <allan/io/ubx.hpp>
 
 #include "file_text.hpp"
 
@@ -22,10 +23,12 @@ bool has_rtklib_title(std::string_view text) {
     return false;
 }
 
-// A line that starts with a GGA sentence of any talker: "$xxGGA,".
+// A GGA or GNS sentence of any talker anywhere (also after binary bytes): "$xxGGA," or "$xxGNS,".
 bool has_nmea(std::string_view text) {
-    for (std::size_t at = text.find('$'); at != std::string_view::npos; at = text.find('$', at + 1))
-        if ((at == 0 || text[at - 1] == '\n') && text.substr(at + 3, 4) == "GGA,") return true;
+    for (std::size_t at = text.find('$'); at != std::string_view::npos; at = text.find('$', at + 1)) {
+        const std::string_view type = text.substr(at + 3, 4);
+        if (type == "GGA," || type == "GNS,") return true;
+    }
     return false;
 }
 
@@ -86,49 +89,52 @@ void civil_from_days(long long z, int& year, int& month, int& day) {
     year = static_cast<int>(static_cast<long long>(yoe) + era * 400 + (month <= 2 ? 1 : 0));
 }
 
-// A text that looks_like_solution, by its format.
-SolutionFile parse_recognised(const std::string& text, const std::string& path) {
+// A text that looks_like_solution, by its format: UBX positions before NMEA (a u-blox log holds both;
+// the UBX reader notes the NMEA it passes over), UBX frames alone give the UBX reader's error.
+SolutionFile parse_recognised(const std::string& text, const std::string& path, const SolutionReadOptions& options) {
     if (has_rtklib_title(text)) return parse_rtklib_pos(text, path);
     if (has_pbo_header(text)) return parse_pbo_pos(text, path);
-    return parse_nmea(text, path);
+    if (has_ubx_positions(text) || !has_nmea(text)) return parse_ubx(text, path);
+    return parse_nmea(text, path, NmeaOptions{options.date});
 }
 
 }  // namespace
 
 bool looks_like_solution(const std::string& text) {
-    return has_rtklib_title(text) || has_pbo_header(text) || has_nmea(text);
+    return has_rtklib_title(text) || has_pbo_header(text) || has_nmea(text) || has_ubx_frame(text);
 }
 
 bool is_solution_file(const std::string& path) { return looks_like_solution(read_file_text(path)); }
 
-std::optional<SolutionFile> read_solution_if_recognised(const std::string& path) {
-    return parse_solution_if_recognised(read_file_text(path), path);
+std::optional<SolutionFile> read_solution_if_recognised(const std::string& path, const SolutionReadOptions& options) {
+    return parse_solution_if_recognised(read_file_text(path), path, options);
 }
 
-std::optional<SolutionFile> parse_solution_if_recognised(const std::string& text, const std::string& source) {
+std::optional<SolutionFile> parse_solution_if_recognised(const std::string& text, const std::string& source,
+                                                         const SolutionReadOptions& options) {
     if (!looks_like_solution(text)) return std::nullopt;
-    detail::require_text(text, source);
-    return parse_recognised(text, source);
+    return parse_recognised(text, source, options);  // each reader checks for binary bytes as its format allows
 }
 
-SolutionFile read_solution(const std::string& path, const std::string& format) {
+SolutionFile read_solution(const std::string& path, const std::string& format, const SolutionReadOptions& options) {
     if (format.rfind("table:", 0) == 0) return read_table(path, format);
     if (format == "rtklib") return read_rtklib_pos(path);
     if (format == "rtklib-llh") return read_rtklib_pos(path, RtklibFormat::llh);
     if (format == "rtklib-xyz") return read_rtklib_pos(path, RtklibFormat::xyz);
     if (format == "rtklib-enu") return read_rtklib_pos(path, RtklibFormat::enu);
-    if (format == "nmea") return read_nmea(path);
+    if (format == "nmea") return read_nmea(path, NmeaOptions{options.date});
+    if (format == "ubx") return read_ubx(path);
     if (format == "pbo") return read_pbo_pos(path);
     if (format != "auto")
         throw invalid_argument("unknown --format '" + format +
-                               "' (expected auto, rtklib, rtklib-llh, rtklib-xyz, rtklib-enu, nmea, pbo or table:KIND:T,A,B,C)");
+                               "' (expected auto, rtklib, rtklib-llh, rtklib-xyz, rtklib-enu, nmea, ubx, pbo or table:KIND:T,A,B,C)");
     const std::string text = read_file_text(path);
+    if (looks_like_solution(text)) return parse_recognised(text, path, options);
     detail::require_text(text, path);
-    if (looks_like_solution(text)) return parse_recognised(text, path);
     if (text.find("+SITE/INF") != std::string::npos)
         throw parse_error(path, 0, 0, "a GSI station-coordinate file, not solutions: give it as --ref-file");
     throw parse_error(path, 0, 0,
-                      "not a recognised solution file (no RTKLIB column titles, NMEA GGA sentences or PBO header); "
+                      "not a recognised solution file (no RTKLIB column titles, NMEA GGA/GNS sentences, UBX frames or PBO header); "
                       "name the format with --format");
 }
 

@@ -46,8 +46,9 @@ enum class RtklibFormat {
     enu,     ///< east, north, up baseline [m] from the base (the `ref pos`)
 };
 
-/// Reads an RTKLIB `.pos` file, gzip'd or not. `format` other than `detect` overrides the header (which
-/// may then be absent; a title line present still gives the separator and the time system).
+/// Reads an RTKLIB `.pos` file, gzip'd or not. `format` other than `detect` names the form of a file
+/// without column titles; a title line present must agree with it (a parse_error naming both otherwise:
+/// degrees read as metres are no override) and still gives the separator and the time system.
 /// SolutionFile::format is "rtklib-llh", "rtklib-xyz" or "rtklib-enu".
 /// @throws allan::parse_error for a file that cannot be read, binary content, a header naming no known
 ///         format (when detecting), a truncated row, a garbled or out-of-range field, no solution epochs.

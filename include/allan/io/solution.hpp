@@ -42,20 +42,61 @@ struct SolutionEpoch {
     /// Standard deviations [m] as the file gives them, in its own order (RTKLIB: sdn sde sdu sdne sdeu sdun,
     /// or sdx sdy sdz sdxy sdyz sdzx; the off-diagonals are signed square roots of covariances); NaN if absent.
     std::array<double, 6> sd{kNaN, kNaN, kNaN, kNaN, kNaN, kNaN};
-    std::int64_t line = 0;  ///< 1-based line of the file, for messages
+    std::int64_t line = 0;  ///< 1-based line of the file, for messages (UBX: 1-based byte offset of the epoch's first position frame)
+};
+
+/// One reason a reader passed over part of a file, and how many times (SolutionFile::skip_counts).
+struct SkipCount {
+    std::string reason;  ///< a plural phrase that reads after the count: "comment lines", "bad checksums"
+    std::int64_t count = 0;
 };
 
 struct SolutionFile {
     std::string path;
-    std::string format;  ///< "rtklib-llh", "rtklib-xyz", "rtklib-enu", "nmea", "pbo", "table"
+    /// "rtklib-llh", "rtklib-xyz", "rtklib-enu", "nmea", "pbo", "table", or "ubx-nav-hpposllh",
+    /// "ubx-nav-hpposecef", "ubx-nav-pvt", "ubx-nav-posllh", "ubx-nav-sol", "ubx-nav-posecef" (the UBX
+    /// message that gave the positions; notes say when some epochs came from a lower-precision one)
+    std::string format;
     PositionKind kind = PositionKind::geodetic;
     TimeSystem time_system = TimeSystem::gpst;
     std::vector<SolutionEpoch> epochs;
     /// A reference the file itself names (RTKLIB "ref pos", PBO "NEU Reference position"), geodetic
     /// latitude [deg], longitude [deg], ellipsoidal height [m].
     std::optional<std::array<double, 3>> reference_geodetic;
-    std::int64_t skipped = 0;  ///< records skipped on purpose (NMEA sentences with a bad checksum), counted
+    /// Records that could have held a solution but were dropped on purpose: bad checksums, truncated
+    /// sentences or frames, sentences and frames without a fix, repeated epochs. Counted per reason in
+    /// skip_counts.
+    std::int64_t skipped = 0;
+    /// Every reason the reader passed over something, in the order first met: the `skipped` records and
+    /// what holds no solution at all (comment lines, other text, binary frames, other sentence types).
+    std::vector<SkipCount> skip_counts;
+    /// What the reader decided that a user should know, one sentence each (e.g. that NMEA heights are
+    /// the altitude because the geoid separation is empty); the command prints them with the header.
+    std::vector<std::string> notes;
 };
+
+/// skip_counts as one line, "3 comment lines, 120 UBX frames, 2 bad checksums"; empty when nothing was
+/// passed over.
+inline std::string skipped_summary(const SolutionFile& f) {
+    // The reasons are plural ("comment lines", "runs of binary data"): one of them reads in the singular.
+    auto singular = [](std::string reason) {
+        for (const char* noun : {"lines", "frames", "runs", "checksums", "sentences", "epochs", "polls"}) {
+            const std::string word(noun);
+            for (std::size_t at = reason.find(word); at != std::string::npos; at = reason.find(word, at + 1)) {
+                const std::size_t end = at + word.size();
+                if ((at == 0 || reason[at - 1] == ' ') && (end == reason.size() || reason[end] == ' '))
+                    return reason.erase(end - 1, 1);
+            }
+        }
+        return reason;
+    };
+    std::string out;
+    for (const SkipCount& s : f.skip_counts) {
+        if (!out.empty()) out += ", ";
+        out += std::to_string(s.count) + " " + (s.count == 1 ? singular(s.reason) : s.reason);
+    }
+    return out;
+}
 
 /// Seconds since 1980-01-06 00:00:00 of a calendar date and time (proleptic Gregorian, no leap seconds):
 /// the time label of an epoch. Throws nothing; the readers check the fields' ranges.
