@@ -3,6 +3,7 @@
 #include "commands.hpp"
 #include "json_output.hpp"
 #include "series_input.hpp"
+#include "text_format_option.hpp"
 
 #include <allan/error.hpp>
 #include <allan/model_spec.hpp>
@@ -27,20 +28,29 @@ struct PsdCommandOptions {
     double tau0 = 1.0;
     int bins_per_decade = 10;
     std::int64_t segment = 0;
+    double max_fill = 0.01;
     bool detrend = false;
     std::string model;
     bool json = false;
     bool tau0_given = false, columns_given = false;
+    WindowOptions window;
+    io::TextFormat text_format;
 };
 
 void run_psd(const PsdCommandOptions& o) {
-    const LoadedSeries loaded = load_series({o.input, o.columns, o.tau0, o.tau0_given, o.columns_given, false});
+    if (!(o.max_fill >= 0 && o.max_fill < 1)) throw invalid_argument("--max-fill must lie in [0, 1), got " + std::to_string(o.max_fill));
+    const LoadedSeries loaded = load_series({o.input, o.columns, o.tau0, o.tau0_given, o.columns_given, false, o.window, o.text_format});
     const std::optional<Model> model = o.model.empty() ? std::nullopt : std::optional<Model>(parse_model(o.model));
     PsdOptions options;
     options.segment = o.segment;
     options.bins_per_decade = o.bins_per_decade;
     options.detrend_line = o.detrend;
+    options.max_fill = o.max_fill;
     nlohmann::json series = nlohmann::json::array();
+    if (!o.json) {
+        print_notes("psd", loaded.notes);
+        if (loaded.window) std::printf("# %s\n", window_text(*loaded.window).c_str());
+    }
     for (const NamedSeries& s : loaded.series) {
         Psd p;
         try {
@@ -51,12 +61,12 @@ void run_psd(const PsdCommandOptions& o) {
         auto model_psd = [&](double f) { return psd(*model, f, loaded.tau0); };
         if (o.json) {
             series.push_back({{"name", s.name}, {"segments", p.segments}, {"skipped", p.skipped},
-                              {"segment_length", p.segment_length}, {"points", psd_points_json(p, model, loaded.tau0)}});
+                              {"segment_length", p.segment_length}, {"requested_length", p.requested_length},
+                              {"filled", p.filled}, {"filled_segments", p.filled_segments},
+                              {"points", psd_points_json(p, model, loaded.tau0)}});
             continue;
         }
-        std::printf("# series %s: %lld segments of %lld samples (%lld skipped for gaps), tau0 %g s\n", s.name.c_str(),
-                    static_cast<long long>(p.segments), static_cast<long long>(p.segment_length),
-                    static_cast<long long>(p.skipped), loaded.tau0);
+        std::printf("# series %s: %s, tau0 %g s\n", s.name.c_str(), psd_summary(p).c_str(), loaded.tau0);
         std::printf("#       f [Hz]    psd [u^2/Hz]           ci_lo           ci_hi        n%s\n", model ? "       model psd" : "");
         for (const PsdPoint& q : p.points) {
             std::printf("%14.6e  %14.6e  %14.6e  %14.6e  %7lld", q.f, q.psd, q.ci_lo, q.ci_hi, static_cast<long long>(q.n));
@@ -64,7 +74,11 @@ void run_psd(const PsdCommandOptions& o) {
             std::printf("\n");
         }
     }
-    if (o.json) std::cout << nlohmann::json({{"tau0", loaded.tau0}, {"series", series}}).dump() << "\n";
+    if (!o.json) return;
+    nlohmann::json out = {{"tau0", loaded.tau0}, {"series", series}};
+    if (loaded.window) out["window"] = window_json(*loaded.window);
+    if (loaded.from_solution) out["notes"] = loaded.notes;
+    std::cout << out.dump() << "\n";
 }
 
 }  // namespace
@@ -73,13 +87,17 @@ void add_psd_command(CLI::App& app) {
     auto o = std::make_shared<PsdCommandOptions>();
     CLI::App* cmd = app.add_subcommand("psd", "Welch power spectral density with frequency averaging");
     cmd->add_option("--input", o->input, "text series (rate data) or GNSS solution file")->required();
-    cmd->add_option("--columns", o->columns, "1-based columns (default 1)")->delimiter(',')->check(CLI::PositiveNumber);
+    cmd->add_option("--columns", o->columns, "columns of a text series, counting from 1 (default 1)")->delimiter(',')->check(CLI::PositiveNumber);
     cmd->add_option("--tau0", o->tau0, "sample interval in seconds (default 1; a solution file gives its own)");
     cmd->add_option("--bins-per-decade", o->bins_per_decade, "frequency-averaging bins per decade (default 10)");
     cmd->add_option("--segment", o->segment, "segment length in samples (default: largest power of two <= N/4)");
+    cmd->add_option("--max-fill", o->max_fill,
+                    "largest fraction of a segment whose gaps are filled by linear interpolation (default 0.01; 0: none)");
     cmd->add_flag("--detrend", o->detrend, "remove a line per segment instead of the mean");
     cmd->add_option("--model", o->model, "a model SPEC whose PSD to print beside the estimate");
     cmd->add_flag("--json", o->json, "print JSON instead of a table");
+    add_window_options(*cmd, o->window);
+    add_text_format_options(*cmd, o->text_format);
     cmd->callback([o, cmd] {
         o->tau0_given = cmd->count("--tau0") > 0;
         o->columns_given = cmd->count("--columns") > 0;
