@@ -27,6 +27,7 @@ allan_add_test(read_off_test)
 allan_add_test(simulate_test)
 allan_add_test(rtklib_pos_test)
 allan_add_test(nmea_test)
+allan_add_test(ubx_test)
 allan_add_test(pbo_pos_test)
 allan_add_test(gsi_coordinates_test)
 allan_add_test(gnss_errors_test)
@@ -39,6 +40,7 @@ allan_add_test(kalman_test)
 target_include_directories(kalman_test PRIVATE "${PROJECT_SOURCE_DIR}/examples")  # the Monte-Carlo core of examples/kalman_consistency
 allan_add_test(expected_statistic_test)
 allan_add_test(gaps_test)
+allan_add_test(resolution_test)
 
 # The SVG plots (svg_plot.hpp, analysis_plots.hpp), read back by an XML parser.
 find_package(EXPAT REQUIRED)
@@ -50,11 +52,25 @@ if(ALLAN_BUILD_CLI)
   target_link_libraries(cli_test PRIVATE nlohmann_json::nlohmann_json)
   target_compile_definitions(cli_test PRIVATE ALLAN_EXECUTABLE="$<TARGET_FILE:allan_cli>")
   add_dependencies(cli_test allan_cli)
+  # issue 14: a corpus of bad inputs, each refused in one line with every input file left as it was.
+  allan_add_test(cli_bad_input_test)
+  target_link_libraries(cli_bad_input_test PRIVATE ZLIB::ZLIB)
+  target_compile_definitions(cli_bad_input_test PRIVATE ALLAN_EXECUTABLE="$<TARGET_FILE:allan_cli>")
+  add_dependencies(cli_bad_input_test allan_cli)
   # allan analyze end to end on the bundled MADOCA files, its JSON, table and plots.
   allan_add_test(cli_analyze_test)
   target_link_libraries(cli_analyze_test PRIVATE nlohmann_json::nlohmann_json EXPAT::EXPAT)
   target_compile_definitions(cli_analyze_test PRIVATE ALLAN_EXECUTABLE="$<TARGET_FILE:allan_cli>")
   add_dependencies(cli_analyze_test allan_cli)
+  # The command's outputs (src/cli/output_file.hpp), compiled in: they never harm an input.
+  allan_add_test(output_file_test ${PROJECT_SOURCE_DIR}/src/cli/output_file.cpp)
+  target_include_directories(output_file_test PRIVATE "${PROJECT_SOURCE_DIR}/src/cli")
+  # Time windows, resolution and never harming an input, end to end (issue 14, items 5-7).
+  allan_add_test(cli_windows_test)
+  target_link_libraries(cli_windows_test PRIVATE nlohmann_json::nlohmann_json)
+  target_compile_definitions(cli_windows_test PRIVATE ALLAN_EXECUTABLE="$<TARGET_FILE:allan_cli>")
+  add_dependencies(cli_windows_test allan_cli)
+  # The commands' gap options (tolerant by default, --gaps strict, --min-valid, --fill linear).
   allan_add_test(cli_gaps_test)
   target_link_libraries(cli_gaps_test PRIVATE nlohmann_json::nlohmann_json)
   target_compile_definitions(cli_gaps_test PRIVATE ALLAN_EXECUTABLE="$<TARGET_FILE:allan_cli>")

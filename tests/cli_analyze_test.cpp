@@ -10,6 +10,8 @@
 #include "support/svg_dom.hpp"
 
 #include <allan/model_spec.hpp>
+#include <allan/models.hpp>
+#include <allan/simulate.hpp>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -17,6 +19,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -289,6 +293,101 @@ TEST(AnalyzeCli, ProgressOnlyOnATerminal) {
     EXPECT_NE(analyze.find("\r\033[K", last), std::string::npos) << "the last line is erased";
     const std::string fit = stderr_on_a_terminal("fit --input " + kSpp + " --model 'gm(tc=8, sigma=0.1) + rw(K=0.02)' --bootstrap 2");
     EXPECT_NE(fit.find("allan fit: U: bootstrap 2/2"), std::string::npos) << fit;
+}
+
+// A table:enu solution file (time, e, n, u) of white + GM errors at 1 s, without the epochs `missing` names.
+std::string enu_table(const std::string& name, Eigen::Index epochs, const std::function<bool(Eigen::Index)>& missing) {
+    const allan::Model model{{allan::WhiteNoise::from_density(0.004), allan::GaussMarkov::from_sigma(120.0, 0.01)}};
+    const Eigen::VectorXd e = allan::simulate(model, 1.0, epochs, 31), n = allan::simulate(model, 1.0, epochs, 32),
+                          u = allan::simulate(model, 1.0, epochs, 33);
+    const std::string path = scratch_path(name);
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    EXPECT_NE(f, nullptr) << path;
+    for (Eigen::Index i = 0; i < epochs; ++i)
+        if (!missing(i)) std::fprintf(f, "%lld %.17g %.17g %.17g\n", static_cast<long long>(i), e(i), n(i), u(i));
+    std::fclose(f);
+    return "--input '" + path + "' --format table:enu:1,2,3,4";
+}
+
+TEST(AnalyzeCli, ShortGapsGiveAFilledPsdAndExitZero) {
+    // The Garmin log: 3 epochs missing every 900 of 22 000 (0.4 %). Each axis's PSD uses segments of
+    // 4096 (largest power of two <= 22000/4) at stride 2048: 9 of them cover [0, 20480), each holding 4 or 5
+    // gaps of 3 (<= 40, 1 % of a segment), all filled; the filled count is the missing epochs in that span.
+    const auto missing = [](Eigen::Index i) { return i % 900 >= 450 && i % 900 < 453; };
+    const std::string input = enu_table("garmin_like.txt", 22000, missing);
+    const CommandResult r = run_allan("analyze " + input + " --bootstrap 0 --json");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(r.err.find("no PSD"), std::string::npos) << r.err;
+    const Eigen::Index covered = ((22000 - 4096) / 2048) * 2048 + 4096;
+    std::int64_t filled = 0, gaps = 0;
+    for (Eigen::Index i = 0; i < 22000; ++i) {
+        filled += missing(i) && i < covered;
+        gaps += missing(i);
+    }
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j.at("gaps").get<std::int64_t>(), gaps);
+    for (const auto& s : j.at("series")) {
+        EXPECT_FALSE(s.at("points").empty()) << s.at("name");
+        EXPECT_FALSE(s.at("fit").contains("error")) << s.at("fit");
+        const auto& psd = s.at("psd");
+        ASSERT_FALSE(psd.contains("error")) << psd.at("error");
+        EXPECT_EQ(psd.at("segment_length"), 4096);
+        EXPECT_EQ(psd.at("requested_length"), 4096);
+        EXPECT_EQ(psd.at("segments"), 9);
+        EXPECT_EQ(psd.at("skipped"), 0);
+        EXPECT_EQ(psd.at("filled").get<std::int64_t>(), filled);
+        EXPECT_EQ(psd.at("filled_segments"), 9);
+        ASSERT_FALSE(psd.at("points").empty());
+        for (const auto& q : psd.at("points")) EXPECT_TRUE(q.contains("model_psd"));
+    }
+    // The table says what the PSD filled.
+    const CommandResult table = run_allan("analyze " + input + " --bootstrap 0");
+    ASSERT_EQ(table.status, 0) << table.err;
+    EXPECT_NE(table.out.find("9 segments of 4096 samples (0 skipped for gaps), " + std::to_string(filled) +
+                             " missing samples filled by linear interpolation in 9 segments"),
+              std::string::npos)
+        << table.out;
+}
+
+TEST(AnalyzeCli, APsdThatCannotBeComputedIsReportedAndTheRestCompletes) {
+    // Every 5th epoch missing: no run of 8 valid samples, so no Welch segment (of 8 or more) can be used,
+    // while the Allan deviation still has its smallest cluster sizes (runs of 4 valid epochs).
+    const auto missing = [](Eigen::Index i) { return i % 5 == 2; };
+    const std::string input = enu_table("sieve.txt", 3000, missing);
+    const std::string psd_plot = scratch_path("sieve_psd.svg"), plot = scratch_path("sieve_allan.svg");
+    std::remove(psd_plot.c_str());
+    const CommandResult r = run_allan("analyze " + input + " --bootstrap 0 --json --plot '" + plot + "' --psd-plot '" + psd_plot + "'");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::string reason = "every segment of 512 down to 8 samples has more gaps than can be filled";
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    for (const auto& s : j.at("series")) {
+        const std::string name = s.at("name");
+        EXPECT_FALSE(s.at("points").empty()) << name;
+        EXPECT_FALSE(s.contains("error")) << name;
+        EXPECT_EQ(s.at("psd").size(), 1u) << s.at("psd");
+        EXPECT_EQ(s.at("psd").at("error").get<std::string>().rfind("psd: " + reason, 0), 0u) << s.at("psd");
+        EXPECT_NE(r.err.find("allan analyze: warning: axis " + name + ": no PSD: " + reason), std::string::npos) << r.err;
+        // So few Allan points may leave no fit: then that part too is only its reason, with its warning.
+        const auto& fit = s.at("fit");
+        if (fit.contains("error")) {
+            EXPECT_EQ(fit.size(), 1u) << fit;
+            EXPECT_NE(r.err.find("allan analyze: warning: axis " + name + ": no fit: "), std::string::npos) << r.err;
+        } else {
+            EXPECT_FALSE(fit.at("terms").empty()) << fit;
+        }
+    }
+    // The Allan plot is written; the PSD plot, with no axis to show, is not, and the JSON names only the one.
+    EXPECT_EQ(j.at("plot"), plot);
+    EXPECT_FALSE(j.contains("psd_plot"));
+    EXPECT_EQ(parse_xml(slurp(plot)).error, "");
+    EXPECT_EQ(std::fopen(psd_plot.c_str(), "r"), nullptr);
+    EXPECT_NE(r.err.find("allan analyze: warning: no axis has a PSD: " + psd_plot + " not written"), std::string::npos) << r.err;
+    for (const std::string& line : lines_of(r.err)) EXPECT_EQ(line.rfind("allan analyze: warning: ", 0), 0u) << line;
+    // The table shows the Allan deviation and says why there is no PSD.
+    const CommandResult table = run_allan("analyze " + input + " --bootstrap 0");
+    ASSERT_EQ(table.status, 0) << table.err;
+    EXPECT_NE(table.out.find("Allan deviation [mm]"), std::string::npos) << table.out;
+    EXPECT_NE(table.out.find("\n  E     not computed: " + reason), std::string::npos) << table.out;
 }
 
 TEST(AnalyzeCli, BadArgumentsFailWithOneLine) {

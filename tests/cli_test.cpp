@@ -5,6 +5,7 @@
 #include "support/matchers.hpp"
 #include "support/reference.hpp"
 #include "support/scratch.hpp"
+#include "support/ubx_frame.hpp"
 
 #include <allan/model_spec.hpp>
 #include <allan/simulate.hpp>
@@ -215,6 +216,47 @@ TEST(CliPsd, JsonOfWhiteNoiseAtItsLevel) {
         EXPECT_GT(p.at("f").get<double>(), 0.0);
     }
     EXPECT_NEAR(weighted / count, 0.02, 0.02 * 0.02);  // 8192 estimates × 7 segments: under 1 % standard error
+}
+
+TEST(CliPsd, GapsAreFilledAndCountedAndTooShortSaysWhatItNeeds) {
+    // 4096 white samples with 5 missing (`nan` lines): L = 1024 (4096/4), 7 segments at stride 512; each gap
+    // is one sample (<= 10, 1 % of L), so every segment is used and each missing sample is filled once.
+    const Eigen::VectorXd y = allan::simulate(allan::WhiteNoise::from_density(1.0), 1.0, 4096, 41);
+    const std::string file = scratch_path("psd_gaps.txt");
+    {
+        std::ofstream out(file);
+        out.precision(17);
+        for (Eigen::Index i = 0; i < y.size(); ++i) {
+            if (i == 10 || i == 600 || i == 1500 || i == 2999 || i == 4000) out << "nan\n";
+            else out << y(i) << "\n";
+        }
+    }
+    const CommandResult r = run_allan("psd --input '" + file + "' --json");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    const auto& s = j.at("series")[0];
+    EXPECT_EQ(s.at("segment_length"), 1024);
+    EXPECT_EQ(s.at("segments"), 7);
+    EXPECT_EQ(s.at("skipped"), 0);
+    EXPECT_EQ(s.at("filled"), 5);  // 600, 1500 and 2999 lie in two segments each, and count once
+    EXPECT_EQ(s.at("filled_segments"), 6);  // all but [1536, 2560)
+    const CommandResult table = run_allan("psd --input '" + file + "'");
+    ASSERT_EQ(table.status, 0) << table.err;
+    EXPECT_NE(table.out.find("# series 1: 7 segments of 1024 samples (0 skipped for gaps), 5 missing samples filled by linear "
+                             "interpolation in 6 segments, tau0 1 s"),
+              std::string::npos)
+        << table.out;
+    // --max-fill 0 skips the segments with a gap instead: [0,1024), [512,1536), [1024,2048), [2048,3072),
+    // [2560,3584) and [3072,4096) hold one; only [1536,2560) is clean, 1 of 7 < 4, so the segments shorten.
+    const CommandResult strict = run_allan("psd --input '" + file + "' --max-fill 0");
+    ASSERT_EQ(strict.status, 0) << strict.err;
+    EXPECT_NE(strict.out.find(", shortened from 1024 for gaps"), std::string::npos) << strict.out;
+    EXPECT_EQ(strict.out.find("filled"), std::string::npos) << strict.out;
+
+    const std::string three = scratch_path("psd_three.txt");
+    std::ofstream(three) << "1.0\n2.5\n0.5\n";
+    expect_one_line_failure("psd --input '" + three + "'", "psd needs at least 8 samples, got 3");
+    expect_one_line_failure("psd --input '" + file + "' --max-fill 1", "--max-fill must lie in [0, 1)");
 }
 
 // --- allan fit ------------------------------------------------------------------------------------------
@@ -533,6 +575,59 @@ TEST(CliErrors, BadInputsNameTheFileAndLine) {
     expect_one_line_failure("errors --input " + gnss("rtklib_demo1_out.pos") + " --ref 1,2", "--ref");
     expect_one_line_failure("errors --input " + gnss("rtklib_demo1_out.pos") + " --ref-ecef 1,2,x", "--ref-ecef");
     expect_one_line_failure("errors --input " + gnss("rtklib_demo1_out.pos") + " --format gpx", "gpx");
+}
+
+// "$" + body + "*hh" + CRLF.
+std::string nmea_sentence(const std::string& body) {
+    unsigned sum = 0;
+    for (char c : body) sum ^= static_cast<unsigned char>(c);
+    char hex[4];
+    std::snprintf(hex, sizeof hex, "%02X", sum);
+    return "$" + body + "*" + hex + "\r\n";
+}
+
+TEST(CliErrors, ReceiverLogsSayWhatWasSkippedAndNoted) {
+    // A u-blox log: NAV-TIMEGPS + NAV-PVT each second, with NMEA between the frames; read as UBX, with the
+    // skip counts and the note in the header and in the JSON.
+    std::string ubx;
+    for (std::uint32_t k = 0; k < 4; ++k) {
+        const std::uint32_t itow = 100000 + 1000 * k;
+        ubx += ubx_frame(0x01, 0x20, UbxPayload(16).u4(0, itow).i2(8, 2200).u1(11, 0x07).bytes()) +
+               ubx_frame(0x01, 0x07, UbxPayload(92).u4(0, itow).u1(20, 3).u1(21, 0x81).i4(24, 1400863187).i4(28, 361036337)
+                                         .i4(32, 69750 + static_cast<std::int32_t>(k)).bytes()) +
+               nmea_sentence("GNGGA,000000.00,3606.2180,N,14005.1791,E,4,12,0.8,32.0,M,38.0,M,,") + nmea_sentence("GNGSA,A,3");
+    }
+    const std::string path = scratch_path("receiver.ubx");
+    std::ofstream(path, std::ios::binary) << ubx;
+    const CommandResult t = run_allan("errors --input '" + path + "'");
+    ASSERT_EQ(t.status, 0) << t.err;
+    EXPECT_NE(t.out.find("(ubx-nav-pvt, GPST)"), std::string::npos) << t.out;
+    EXPECT_NE(t.out.find("\n# skipped: 8 NMEA sentences\n"), std::string::npos) << t.out;
+    EXPECT_NE(t.out.find("\n# note: the file also holds 4 NMEA GGA/GNS sentence(s)"), std::string::npos) << t.out;
+    const CommandResult j = run_allan("errors --input '" + path + "' --json");
+    ASSERT_EQ(j.status, 0) << j.err;
+    const auto json = nlohmann::json::parse(j.out);
+    EXPECT_EQ(json.at("epochs"), 4);
+    EXPECT_EQ(json.at("skip_counts").at("NMEA sentences"), 8);
+    EXPECT_EQ(json.at("notes").size(), 1u);
+    // The command's --date dates a GGA-only log.
+    std::string gga;
+    for (int k = 0; k < 3; ++k)
+        gga += nmea_sentence("GPGGA,12000" + std::to_string(k) + ".00,3606.2180,N,14005.1791,E,1,08,1.0,30.0,M,,M,,");
+    const std::string log = scratch_path("gga_only.nmea");
+    std::ofstream(log, std::ios::binary) << "# no RMC, no ZDA\n" + gga;
+    expect_one_line_failure("errors --input '" + log + "'", "--date");
+    const CommandResult d = run_allan("errors --input '" + log + "' --date 2020-02-02");
+    ASSERT_EQ(d.status, 0) << d.err;
+    EXPECT_NE(d.out.find("# skipped: 1 comment line\n# note: the geoid separation"), std::string::npos) << d.out;
+    expect_one_line_failure("errors --input '" + log + "' --date 2020-02-30", "--date");
+}
+
+TEST(CliErrors, ContradictedFormatAndReferenceBelowTheSurfaceAreRefused) {
+    const std::string llh = madoca("MALIB_OSS_data_obsnav_240822-1100.pp.pos");
+    expect_one_line_failure("errors --input " + llh + " --format rtklib-xyz", "format rtklib-xyz was named, but the column titles say latitude");
+    expect_one_line_failure("errors --input " + llh + " --ref-ecef 0,0,0", "more than 100 km below the Earth's surface");
+    expect_one_line_failure("errors --input " + llh + " --ref 36,140,-200000", "more than 100 km below");
 }
 
 TEST(CliDev, BadArgumentsFailWithOneLine) {

@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -401,6 +402,71 @@ TEST(Fit, BadInputThrows) {
     Curve few = c;
     few.points.resize(2);
     EXPECT_THROW(allan::fit(few, kUpAxis, o), allan::invalid_argument);
+}
+
+// Fitting is scale invariant (issue 14): the same series in another unit (×k) gives the same structure,
+// the same correlation times and amplitudes ×k, to 1e-9, even at k = 1e±100 (variances 1e±200).
+TEST(Fit, AutoIsScaleInvariantAtOneInTenToThePlusMinus100) {
+    const Eigen::VectorXd y = allan::simulate(allan::parse_model("white(N=1) + gm(tc=50, sigma=0.5) + rw(K=0.01)"), 1.0, 20000, 107);
+    FitOptions o;
+    o.tau0 = 1.0;
+    const FitResult unit = allan::fit_auto(allan::overlapping_avar(y, 1.0, TauGrid::octave()), o);
+    ASSERT_GE(unit.parameters.size(), 3u);
+    for (double k : {1e-100, 1e100}) {
+        SCOPED_TRACE(k);
+        const Eigen::VectorXd scaled_y = k * y;
+        const FitResult r = allan::fit_auto(allan::overlapping_avar(scaled_y, 1.0, TauGrid::octave()), o);
+        ASSERT_EQ(r.parameters.size(), unit.parameters.size()) << allan::to_string(r.model) << " vs " << allan::to_string(unit.model);
+        for (std::size_t i = 0; i < r.parameters.size(); ++i) {
+            const allan::FittedParameter& p = r.parameters[i];
+            const allan::FittedParameter& q = unit.parameters[i];
+            EXPECT_EQ(p.term + " " + p.name, q.term + " " + q.name);
+            const double expected = p.role == allan::ParameterRole::amplitude ? k * q.value : q.value;
+            EXPECT_NEAR(p.value / expected, 1.0, 1e-9) << p.term << " " << p.name;
+            if (std::isfinite(q.sd)) {
+                const double sd = p.role == allan::ParameterRole::amplitude ? k * q.sd : q.sd;
+                EXPECT_NEAR(p.sd / sd, 1.0, 1e-6) << p.term << " " << p.name << " sd";
+            }
+        }
+    }
+}
+
+TEST(Fit, ConstantSeriesSaysSoInsteadOfFailingOnStartingValues) {
+    const Eigen::VectorXd flat = Eigen::VectorXd::Constant(4096, 1.288185);
+    try {
+        allan::require_fittable_series(flat);
+        ADD_FAILURE() << "a constant series accepted";
+    } catch (const allan::invalid_argument& e) {
+        EXPECT_EQ(std::string(e.what()).find("the series is constant (every value is 1.288185)"), 0u) << e.what();
+    }
+    Eigen::VectorXd gappy = flat;
+    gappy(3) = std::numeric_limits<double>::quiet_NaN();  // a gap is no variation
+    EXPECT_THROW(allan::require_fittable_series(gappy), allan::invalid_argument);
+    // Values 1e-310 apart: every variance (≈ 1e-620) underflows to 0 — refused as such, not as constant.
+    Eigen::VectorXd denormal = Eigen::VectorXd::Zero(4096);
+    for (Eigen::Index k = 0; k < denormal.size(); k += 2) denormal(k) = 1e-310;
+    try {
+        allan::require_fittable_series(denormal);
+        ADD_FAILURE() << "a denormal-scale series accepted";
+    } catch (const allan::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("rescale"), std::string::npos) << e.what();
+    }
+    // 1e-140 apart: variances near 1e-280, which the fit handles as any scale.
+    EXPECT_NO_THROW(allan::require_fittable_series(Eigen::VectorXd(denormal * 1e170)));
+    // The curve of a constant series is all zeros; the fit says why it cannot model it.
+    FitOptions o;
+    o.tau0 = 1.0;
+    const Curve zeros = allan::overlapping_avar(flat, 1.0, TauGrid::octave());
+    for (const allan::CurvePoint& p : zeros) EXPECT_EQ(p.avar, 0.0);
+    for (auto fit : {+[](const Curve& c, const FitOptions& f) { return allan::fit_auto(c, f); },
+                     +[](const Curve& c, const FitOptions& f) { return allan::fit(c, allan::parse_model("white(N=1)"), f); }}) {
+        try {
+            fit(zeros, o);
+            ADD_FAILURE() << "a zero curve fitted";
+        } catch (const allan::invalid_argument& e) {
+            EXPECT_NE(std::string(e.what()).find("the series is constant"), std::string::npos) << e.what();
+        }
+    }
 }
 
 }  // namespace

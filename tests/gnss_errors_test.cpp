@@ -6,6 +6,7 @@
 #include <allan/io/gnss_errors.hpp>
 
 #include "support/matchers.hpp"
+#include "support/random.hpp"
 
 #include <gtest/gtest.h>
 
@@ -174,6 +175,82 @@ TEST(ReferenceChoice, ParsesAndRefuses) {
     EXPECT_EQ(ReferenceChoice::parse("-3957235.3596,3310368.1892,3737529.6986", true).ecef.x, -3957235.3596);
     for (const char* bad : {"", "1,2", "1,2,3,4", "1,x,3", "95,0,0", "1,,3", "nan,1,2"})
         EXPECT_THROW(ReferenceChoice::parse(bad), allan::invalid_argument) << bad;
+}
+
+TEST(ReferenceChoice, RefusesPointsFarBelowTheSurface) {
+    // ECEF 0,0,0 is the Earth's centre, 6356752 m (the polar radius b, WGS84) below the ellipsoid.
+    try {
+        ReferenceChoice::parse("0,0,0", true);
+        ADD_FAILURE() << "the Earth's centre accepted as a reference";
+    } catch (const allan::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("--ref-ecef '0,0,0': the point is 6356752 m below"), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(ReferenceChoice::parse("36.1,140.08,-100001"), allan::invalid_argument);
+    EXPECT_THROW(ReferenceChoice::parse("6278136,0,0", true), allan::invalid_argument);  // a − 100001 m on the equator
+    // 99 km below is still accepted: the limit is 100 km.
+    EXPECT_EQ(ReferenceChoice::parse("36.1,140.08,-99000").geodetic.h, -99000);
+    EXPECT_EQ(ReferenceChoice::parse("6279137,0,0", true).ecef.x, 6279137);  // a − 99000 m
+}
+
+// Time windows (issue 14): from --skip to --skip + --duration after the first epoch, before the grid and the mean.
+constexpr double kEndless = std::numeric_limits<double>::infinity();
+
+TEST(TimeWindow, ValidatesAndContains) {
+    EXPECT_NO_THROW(TimeWindow{}.validate());
+    for (const TimeWindow bad : {TimeWindow{-1, 10}, TimeWindow{std::nan(""), 10}, TimeWindow{kEndless, 10}, TimeWindow{0, 0},
+                                 TimeWindow{0, -1}, TimeWindow{0, std::nan("")}})
+        EXPECT_THROW(bad.validate(), allan::invalid_argument) << bad.skip << " " << bad.duration;
+    const TimeWindow w{10, 5};
+    EXPECT_TRUE(w.contains(10, 1e-6) && w.contains(10 - 1e-7, 1e-6) && w.contains(14.999, 1e-6));
+    EXPECT_FALSE(w.contains(9.99, 1e-6) || w.contains(15, 1e-6) || w.contains(15 - 1e-7, 1e-6));
+    EXPECT_TRUE((TimeWindow{10, kEndless}.contains(1e9, 1e-6)));
+}
+
+TEST(TimeWindow, KeepsTheEpochsOfTheWindowBeforeTheGridAndTheMean) {
+    std::vector<double> times;
+    std::vector<std::array<double, 3>> enu;
+    for (int i = 0; i < 10; ++i) times.push_back(100 + i), enu.push_back({0.1 * i, -0.2 * i, 0.3 * i * i});
+    const SolutionFile f = ecef_file(times, enu, {5, 1, 1, 1, 1, 1, 1, 1, 1, 1});
+    const SolutionFile w = apply_window(f, TimeWindow{2, 5});  // from the first epoch, whatever its quality
+    ASSERT_EQ(w.epochs.size(), 5u);
+    EXPECT_EQ(w.epochs.front().time, 102);
+    EXPECT_EQ(w.epochs.back().line, f.epochs[6].line);
+    // The errors of the window are those of a file of its epochs only: grid from 102 s, mean of the five.
+    const SolutionFile by_hand = ecef_file({102, 103, 104, 105, 106}, std::vector<std::array<double, 3>>(enu.begin() + 2, enu.begin() + 7));
+    const ErrorSeries a = gnss_errors(w, ReferenceChoice::mean()), b = gnss_errors(by_hand, ReferenceChoice::mean());
+    EXPECT_EQ(a.grid.t0, 102);
+    ASSERT_EQ(a.u.size(), 5);
+    for (Eigen::Index i = 0; i < 5; ++i) EXPECT_NEAR(a.u(i), b.u(i), 1e-9);
+    EXPECT_NEAR(a.u.mean(), 0.0, 1e-9);
+    EXPECT_EQ(apply_window(f, TimeWindow{}).epochs.size(), 10u);
+    try {
+        apply_window(f, TimeWindow{8.5, 10});
+        ADD_FAILURE() << "a window of one epoch accepted";
+    } catch (const allan::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("test.pos: --skip 8.5 s --duration 10 s leaves 1 of 10 epochs (the file spans 9 s)"),
+                  std::string::npos)
+            << e.what();
+    }
+}
+
+// A convergence period: white 1 cm, plus 1 m·e^(−t/100 s) on U.
+TEST(Convergence, FoundWhereTheFirstTenthSpreadsAndSettledWhereItsBlocksDo) {
+    const Eigen::VectorXd white = allan::test::gaussian_white(3600, 5, 0.01), w = allan::test::gaussian_white(3600, 6);
+    Eigen::VectorXd u = white;
+    for (Eigen::Index i = 0; i < u.size(); ++i) u(i) += std::exp(-static_cast<double>(i) / 100) * w(i);
+    const Convergence c = detect_convergence(u, 1.0);
+    ASSERT_TRUE(c.found);
+    // Closed form of the ratio: √((1e-4 + (50/360)(1 − e^−7.2)) / 1e-4) = 37, to a variance of some 50 samples.
+    EXPECT_NEAR(c.ratio, 37.3, 0.3 * 37.3);
+    // Blocks of 36 s exceed 3 sd while 1e-4 + e^(−2t/100) > 9e-4, up to t = 50 ln 1250 = 357 s.
+    EXPECT_GE(c.settled, 324);
+    EXPECT_LE(c.settled, 432);
+    EXPECT_EQ(detect_convergence(u, 0.5).settled, c.settled / 2);  // in seconds of the interval given
+    EXPECT_FALSE(detect_convergence(white, 1.0).found);
+    // Too few valid samples in the first tenth to judge.
+    Eigen::VectorXd sparse = u;
+    sparse.head(355).setConstant(std::nan(""));
+    EXPECT_FALSE(detect_convergence(sparse, 1.0).found);
 }
 
 }  // namespace

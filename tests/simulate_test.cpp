@@ -219,6 +219,9 @@ TEST(Simulate, BadArgumentsThrow) {
     const Term white = allan::WhiteNoise::from_density(1);
     EXPECT_THROW(allan::simulate(white, 0.0, 10, 1), allan::invalid_argument);
     EXPECT_THROW(allan::simulate(white, 1.0, 0, 1), allan::invalid_argument);
+    // Refused before anything is allocated (8·2^40 bytes would end in std::bad_alloc, not a message).
+    EXPECT_THROW(allan::simulate(white, 1.0, allan::max_simulation_count + 1, 1), allan::invalid_argument);
+    EXPECT_EQ(allan::simulation_bytes(allan::Model{{white}}, 1000), 8000.0);
     EXPECT_THROW(allan::simulate(allan::WhiteNoise::from_density(-1), 1.0, 10, 1), allan::invalid_argument);
     EXPECT_THROW(allan::simulate(allan::GaussMarkov::from_sigma(0, 1), 1.0, 10, 1), allan::invalid_argument);
 }

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
 #include <vector>
 
 namespace {
@@ -52,6 +53,32 @@ TEST(TauGrid, BadTextThrowsWithPosition) {
     EXPECT_THROW(TauGrid::per_decade(0), allan::invalid_argument);
     EXPECT_THROW(TauGrid::explicit_list({}), allan::invalid_argument);
     EXPECT_THROW(TauGrid::explicit_list({3, 0}), allan::invalid_argument);
+}
+
+// The message of a text TauGrid::parse refuses; "" when it is accepted.
+std::string parse_error_of(const std::string& text) {
+    try {
+        TauGrid::parse(text);
+    } catch (const allan::invalid_argument& e) {
+        return e.what();
+    }
+    return "";
+}
+
+TEST(TauGrid, IntegersBeyondTheirRangeAreRefusedAsSuch) {
+    // 2^31 must not wrap to −2147483648 on the way to int: the message names the value as written.
+    const std::string k = parse_error_of("per-decade:2147483648");
+    EXPECT_NE(k.find("2147483648"), std::string::npos) << k;
+    EXPECT_EQ(k.find("-2147483648"), std::string::npos) << k;
+    EXPECT_NE(parse_error_of("per-decade:10001").find("K <= 10000"), std::string::npos);
+    EXPECT_EQ(parse_error_of("per-decade:10000"), "");
+    EXPECT_THROW(TauGrid::per_decade(TauGrid::max_per_decade + 1), allan::invalid_argument);
+    // 2^63 = 9223372036854775808 overflows std::int64_t by one; 2^63 − 1 parses but is no cluster size.
+    EXPECT_NE(parse_error_of("1,9223372036854775808").find("out of range"), std::string::npos);
+    EXPECT_NE(parse_error_of("99999999999999999999999").find("out of range"), std::string::npos);
+    EXPECT_NE(parse_error_of("9223372036854775807").find("2^53"), std::string::npos);
+    EXPECT_EQ(TauGrid::parse("9007199254740992").cluster_sizes(1), (M{std::int64_t(1) << 53}));
+    EXPECT_NE(parse_error_of("9007199254740993").find("2^53"), std::string::npos);
 }
 
 }  // namespace

@@ -97,4 +97,104 @@ TEST(TextSeries, ErrorClassesAndFiles) {
     }
 }
 
+// The message of the parse_error (or invalid_argument) the text gives; "" when it parses.
+std::string error_of(const std::string& text, const allan::io::TextFormat& format = {}, const std::vector<int>& columns = {1}) {
+    try {
+        parse_text_series(text, "in.txt", columns, format);
+    } catch (const allan::error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+TEST(TextSeries, DecimalCommasAreRefusedWithAHint) {
+    // Read as columns, "1,288185" would be the value 1 (issue 14): refused where it first appears.
+    const std::string one = error_of("1.5\n1,288185\n");
+    EXPECT_EQ(one.rfind("in.txt:2:1: '1,288185': decimal comma? use --decimal-comma", 0), 0u) << one;
+    EXPECT_EQ(error_of("1,2;3,4\n").rfind("in.txt:1:1: '1,2': decimal comma?", 0), 0u) << error_of("1,2;3,4\n");
+    EXPECT_TRUE(contains(error_of("7 -0,5e-3\n"), "in.txt:1:3: '-0,5e-3': decimal comma?")) << error_of("7 -0,5e-3\n");
+    // ';' is no separator without the option: its token says where the comma belongs.
+    EXPECT_TRUE(contains(error_of("1.5;2.5\n"), "decimal comma? use --decimal-comma")) << error_of("1.5;2.5\n");
+    // Commas that separate columns stay separators: a '.', a blank beside a comma, or several commas in a token.
+    EXPECT_EQ(parse_text_series("1.5,2\n", "s", {2}).values[0](0), 2.0);
+    EXPECT_EQ(parse_text_series("1, 2\n", "s", {2}).values[0](0), 2.0);
+    EXPECT_EQ(parse_text_series("1,2,3\n", "s", {3}).values[0](0), 3.0);
+}
+
+TEST(TextSeries, DecimalCommaOptionReadsCommaNumbersInBlankOrSemicolonColumns) {
+    const allan::io::TextFormat comma{true};
+    const auto t = parse_text_series("1,288185\n-2,5e-3 ; 7\n3;4,25\n", "s", {1}, comma);
+    ASSERT_EQ(t.rows, 3);
+    EXPECT_EQ(t.values[0](0), 1.288185);
+    EXPECT_EQ(t.values[0](1), -2.5e-3);
+    EXPECT_EQ(t.values[0](2), 3.0);
+    const auto second = parse_text_series("1,5 2,5\n3;4,25\n", "s", {2}, comma);
+    EXPECT_EQ(second.values[0](0), 2.5);
+    EXPECT_EQ(second.values[0](1), 4.25);
+    // A '.' is refused (it may be a thousands separator), and so is an empty field between ';'.
+    EXPECT_TRUE(contains(error_of("1.5\n", comma), "in.txt:1:1: not a number: '1.5' (with --decimal-comma")) << error_of("1.5\n", comma);
+    EXPECT_TRUE(contains(error_of("1;;3\n", comma, {3}), "in.txt:1:3: empty field before ';'")) << error_of("1;;3\n", comma, {3});
+}
+
+TEST(TextSeries, ByteOrderMarkAndEveryLineEnd) {
+    for (const std::string text : {"\xEF\xBB\xBF" "1.25\n2\n3\n", "1.25\r2\r3\r", "1.25\r\n2\r\n3", "1.25\n2\r3\r\n"}) {
+        const auto t = parse_text_series(text, "s");
+        ASSERT_EQ(t.rows, 3) << text;
+        EXPECT_EQ(t.values[0](0), 1.25);
+        EXPECT_EQ(t.values[0](2), 3.0);
+    }
+    // CR-only lines are numbered as lines: the error is on the third.
+    EXPECT_EQ(error_of("1\r2\rx\r").rfind("in.txt:3:1:", 0), 0u) << error_of("1\r2\rx\r");
+    EXPECT_EQ(error_of("\xEF\xBB\xBFx\n").rfind("in.txt:1:1: not a number: 'x'", 0), 0u) << error_of("\xEF\xBB\xBFx\n");
+}
+
+TEST(TextSeries, BadTokensAreQuotedShortWithBytesEscaped) {
+    const std::string huge(1 << 20, '7');
+    const std::string e = error_of("1\n" + huge + "x\n");
+    EXPECT_LT(e.size(), 140u) << e.substr(0, 200);
+    EXPECT_TRUE(contains(e, "'" + std::string(60, '7') + "'... (1048577 bytes)")) << e;
+    // A few stray bytes in text (a long comment keeps them below the binary threshold) are escaped.
+    const std::string pad = "# " + std::string(400, '-') + "\n";
+    const std::string escaped = error_of(pad + "2\x01\xff\n");
+    EXPECT_TRUE(contains(escaped, "in.txt:2:1: not a number: '2\\x01\\xFF'")) << escaped;
+    // 15 escaped bytes fill the 60 characters (4 each); the 16th is cut.
+    std::string fifteen;
+    for (int i = 0; i < 15; ++i) fifteen += "\\x02";
+    const std::string controls = error_of(pad + std::string(16, '\x02') + "\n");
+    EXPECT_TRUE(contains(controls, "'" + fifteen + "'... (16 bytes)")) << controls;
+}
+
+TEST(TextSeries, BinaryInputIsNamedWithoutItsBytes) {
+    const std::string nul = error_of(std::string("1.5\n2.5\n3\0\x01\x02\n", 10));
+    EXPECT_EQ(nul, "in.txt: binary data at line 3 (a NUL byte): not a text series");
+    std::string noise = "1.5\n";
+    for (int i = 0; i < 400; ++i) noise += static_cast<char>(0x80 + (i * 37) % 64);  // continuation bytes: no UTF-8
+    const std::string e = error_of(noise);
+    EXPECT_EQ(e.rfind("in.txt: binary data at line 2 (", 0), 0u) << e;
+    EXPECT_TRUE(contains(e, "not a text series")) << e;
+    EXPECT_EQ(e.find('\x80'), std::string::npos);
+    // UTF-8 in a comment is text.
+    EXPECT_EQ(parse_text_series("# µs, σ — ok\n1\n", "s").rows, 1);
+}
+
+TEST(TextSeries, ValuesWhoseSquaresOverflowAreRefusedWithTheirLine) {
+    // √DBL_MAX = 1.3407807929942596e154: its square is finite, 1.35e154's is not.
+    EXPECT_NEAR(allan::io::largest_series_value() * allan::io::largest_series_value() / 1.7976931348623157e308, 1.0, 1e-15);
+    EXPECT_EQ(parse_text_series("1.34e154\n-1.34e154\n", "s").rows, 2);
+    EXPECT_TRUE(contains(error_of("1\n1e308\n"), "in.txt:2:1: value '1e308' is too large")) << error_of("1\n1e308\n");
+    EXPECT_TRUE(contains(error_of("1\n-1.35e154\n"), "in.txt:2:1: value '-1.35e154' is too large"));
+}
+
+TEST(TextSeries, DashIsStandardInputInMessages) {
+    EXPECT_EQ(error_of("x\n").rfind("in.txt:1:1", 0), 0u);
+    try {
+        parse_text_series("x\n", "-");
+        ADD_FAILURE();
+    } catch (const allan::parse_error& e) {
+        EXPECT_EQ(std::string(e.what()).rfind("standard input:1:1: not a number", 0), 0u) << e.what();
+    }
+}
+
 }  // namespace

@@ -18,6 +18,7 @@
 #include <allan/noise_id.hpp>
 #include <allan/psd.hpp>
 #include <allan/read_off.hpp>
+#include <allan/resolution.hpp>
 #include <allan/scalar_traits.hpp>
 #include <allan/simulate.hpp>
 #include <allan/tau_grid.hpp>

@@ -67,6 +67,9 @@ struct FitOptions {
     int max_reweightings = 20;  ///< unused: the weights are fixed from the data (kept for source compatibility)
     /// Called after each bootstrap replica with (replicas done, replicas in all), e.g. to show progress.
     std::function<void(int, int)> on_bootstrap_replica;
+    /// The data are quantised in steps of this [data unit] (resolution.hpp); > 0: fit_auto tries `quant`
+    /// whatever the curve's slopes. 0: not quantised, or unknown.
+    double quantum = 0;
 };
 
 /// One fitted parameter.
@@ -408,17 +411,35 @@ inline void order_gauss_markov(Model& model) {
     for (std::size_t k = 0; k < slots.size(); ++k) model.terms[slots[k]] = gms[k];
 }
 
-/// The data's scale: the geometric mean of the usable variances. Fits run on points divided by it (and
-/// models scaled by 1/√scale), so that the result does not depend on the data's unit.
-inline double variance_scale(const std::vector<Point>& points) {
-    double sum = 0;
-    for (const Point& p : points) sum += std::log(p.avar);
-    return std::exp(sum / static_cast<double>(points.size()));
+/// The data's scale: the first usable variance. Fits run on points divided by it (and models scaled by
+/// 1/√scale), so that the result does not depend on the data's unit. One point, not a mean of logs: the
+/// quotient of two variances keeps the data's relative precision at any unit (a mean of logs near ±460 for
+/// data in 1e±100 would not), so a series in another unit gives the same normalised points to ~1e-16.
+inline double variance_scale(const std::vector<Point>& points) { return points.front().avar; }
+
+/// v rounded to 32 significant bits (a relative step of 2.3e-10). The objective is flat to ~1e-8 in ln p along
+/// correlated parameters (tc against rw K), so where LM stops there depends on the data's last bits; the
+/// normalised points and starts are rounded so that data in another unit (×k: quotients that differ by a few
+/// 1e-16) give the same fit, and amplitudes exactly k times as large (issue 14). A quotient lands on the other
+/// side of a rounding step with a chance of ~1e-6; 2.3e-10 is far below any point's scatter.
+inline double to_32_bits(double v) {
+    if (!(std::isfinite(v) && v != 0)) return v;
+    int e = 0;
+    const double f = std::frexp(v, &e);
+    return std::ldexp(std::round(std::ldexp(f, 32)), e - 32);
 }
 
 inline std::vector<Point> normalised(std::vector<Point> points, double scale) {
-    for (Point& p : points) p.avar /= scale;
+    for (Point& p : points) p.avar = to_32_bits(p.avar / scale);
     return points;
+}
+
+/// `model` scaled by 1/√scale into the normalised unit, its fitted parameters rounded as the points are.
+inline Model normalised(const Model& model, double scale) {
+    Model out = scaled(model, 1 / std::sqrt(scale));
+    for (Term& t : out.terms)
+        for (const FreeParameter& p : free_parameters(t)) *p.value = to_32_bits(*p.value);
+    return out;
 }
 
 /// The best of the fits from the given start, from starts scaled by 1/3 and 3 (times kept), from the linear
@@ -431,7 +452,7 @@ inline FitResult fit_points(const Model& start, const std::vector<Point>& points
                                models::number(min_edf) + ") for " + std::to_string(parameters) + " parameters");
     const double scale = variance_scale(points);
     const std::vector<Point> unit_points = normalised(points, scale);
-    const Model unit_start = scaled(start, 1 / std::sqrt(scale));
+    const Model unit_start = normalised(start, scale);
     std::vector<Model> starts = {linear_start(unit_start, unit_points, tau0), unit_start};
     for (double k : {1.0 / 3.0, 3.0}) {
         Model m = unit_start;
@@ -467,6 +488,15 @@ inline FitResult fit_points(const Model& start, const std::vector<Point>& points
     order_gauss_markov(best.model);
     best.points_used = static_cast<int>(points.size());
     return best;
+}
+
+/// Throws invalid_argument when every variance of the curve is 0: the series was constant (its unit aside,
+/// nothing a model could follow; require_fittable_series() says so with the value).
+inline void require_varying_curve(const Curve& curve) {
+    if (curve.empty()) return;
+    for (const CurvePoint& p : curve)
+        if (!(p.avar == 0)) return;
+    throw_invalid_argument("fit: the series is constant (every Allan variance is 0): there is no noise to model");
 }
 
 /// The range of identifiable correlation times for a curve: τ0 from the options or the curve, the span
@@ -523,6 +553,26 @@ inline std::vector<double> model_curve(const Model& model, const Curve& curve, d
     return a;
 }
 
+/// Throws invalid_argument when the valid (non-NaN) samples of a series leave no noise to model: all equal
+/// ("the series is constant (every value is X)"), or spread over less than 1e-150 of the data unit, where
+/// every variance (of order spread²) falls below 1e-300, among the denormals (rescale such data). For the
+/// commands, before the curve is fitted; fit() and fit_auto() check the curve itself.
+template <class Derived>
+void require_fittable_series(const Eigen::DenseBase<Derived>& y) {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (Eigen::Index k = 0; k < y.size(); ++k) {
+        const double v = static_cast<double>(y.derived().coeff(k));
+        if (std::isnan(v)) continue;
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+    }
+    if (!(lo <= hi)) detail::throw_invalid_argument("fit: the series has no valid sample");
+    if (lo == hi) detail::throw_invalid_argument("the series is constant (every value is " + detail::models::number(lo) + "): there is no noise to model");
+    if (hi - lo < 1e-150)
+        detail::throw_invalid_argument("the series varies by only " + detail::models::number(hi - lo) +
+                                       ": its variances underflow double precision; rescale the data (e.g. to another unit)");
+}
+
 /// Fits the structure of `start` (its values are the starting guesses) to an Allan curve with intervals
 /// (its points' EDF give the weights). GM terms come back in ascending Tc; a ramp's sign is not
 /// determined by an Allan curve (R²τ²/2) and comes back positive. `curve.stat` and the curve's m values are what the bootstrap
@@ -531,11 +581,16 @@ inline FitResult fit(const Curve& curve, const Model& start, const FitOptions& o
     namespace df = detail::fitting;
     if (start.terms.empty()) detail::throw_invalid_argument("fit: the model has no terms");
     df::check_statistic(curve, options.tau0);
+    df::require_varying_curve(curve);
     const std::vector<df::Point> points = df::usable_points(curve, options.min_edf);
     const df::Identifiable range = df::identifiable_range(curve, options);
     FitResult result = df::fit_points(start, points, options.tau0, range, options.min_edf);
 
-    Eigen::VectorXd log_sd = df::gauss_newton_log_sd(result.model, df::with_model_error(points, result.model_error), options.tau0, range);
+    // On the normalised points, as in the fit: ln(amplitude) of data in a unit 1e-140 of theirs would exceed Residuals' |θ| < 300.
+    const double scale = df::variance_scale(points);
+    Eigen::VectorXd log_sd = df::gauss_newton_log_sd(df::normalised(result.model, scale),
+                                                     df::with_model_error(df::normalised(points, scale), result.model_error),
+                                                     options.tau0, range);
     result.uncertainty = "gauss-newton (points treated as independent: understated)";
     std::string unknown_why = "not determined by the Allan curve (its information matrix is singular along it)";
 
@@ -633,7 +688,7 @@ inline Term starting_term(const std::string& type, const Model& current, const s
         const double excess = (points[k].avar - explained) / points[k].avar;
         if (excess > worst) worst = excess, at = k;
     }
-    const double level = std::sqrt(std::max(points[at].avar * std::max(worst, 0.1), 1e-300));
+    const double level = std::sqrt(points[at].avar * std::max(worst, 0.1));  // relative: no floor in the data's unit
     if (type == "flicker") return FlickerNoise::from_coefficient(level / flicker_dev_over_B);  // read_off.hpp's constants
     if (type == "gm2") return read_gm2_from_peak(points[at].tau, level);
     return GaussMarkov::from_sigma(points[at].tau / gauss_markov_peak_tau_over_tc, level / gauss_markov_peak_dev_over_sigma);
@@ -662,13 +717,14 @@ inline bool steeper_than(const std::vector<Point>& points, double limit, bool ri
 /// +1) only where the curve rises significantly faster than +½ (smoothed data: receiver filters, SA);
 /// quantization (slope −1) only where it falls significantly faster than −½. Otherwise a term of a slope the
 /// data never show would win on a chance difference: a ramp for a random walk, quantization for white noise.
+/// Quantised data (`quantised`: FitOptions::quantum > 0) admit quantization regardless: the data say it.
 struct CandidateGate {
-    bool steep_rise = false, steep_fall = false;
-    explicit CandidateGate(const std::vector<Point>& points)
-        : steep_rise(steeper_than(points, 0.5, true)), steep_fall(steeper_than(points, -0.5, false)) {}
+    bool steep_rise = false, steep_fall = false, quantised = false;
+    explicit CandidateGate(const std::vector<Point>& points, bool quantised_data = false)
+        : steep_rise(steeper_than(points, 0.5, true)), steep_fall(steeper_than(points, -0.5, false)), quantised(quantised_data) {}
     bool allows(const std::string& type) const {
         if (type == "gm2" || type == "ramp") return steep_rise;
-        if (type == "quant") return steep_fall;
+        if (type == "quant") return steep_fall || quantised;
         return true;
     }
 };
@@ -723,7 +779,7 @@ inline FitResult fit_structure(Model candidate, const std::vector<Point>& points
 
 /// Chooses the structure as well (`allan fit --model auto`): forward selection from the best single term,
 /// adding at each step the term (white, flicker, rw, one more GM up to `max_gm`; gm2, ramp and quant only where
-/// the curve shows their slopes, CandidateGate) that
+/// the curve shows their slopes, CandidateGate; quant also for quantised data, FitOptions::quantum) that
 /// lowers the criterion cost + ln(points)·parameters (BIC-like; the cost is a χ² of correlated points, so
 /// the penalty is deliberately strong), until no addition lowers it; a term that ends at the edge of its
 /// identifiable range is replaced by the term it degenerates to (white below 2τ0; beyond the span a random
@@ -733,6 +789,7 @@ inline FitResult fit_structure(Model candidate, const std::vector<Point>& points
 inline FitResult fit_auto(const Curve& curve, const FitOptions& options = {}, int max_gm = 3) {
     namespace df = detail::fitting;
     df::check_statistic(curve, options.tau0);
+    df::require_varying_curve(curve);
     const std::vector<df::Point> points = df::usable_points(curve, options.min_edf);
     if (points.size() < 4) detail::throw_invalid_argument("fit: too few usable Allan points for an automatic fit");
     const df::Identifiable range = df::identifiable_range(curve, options);
@@ -740,7 +797,7 @@ inline FitResult fit_auto(const Curve& curve, const FitOptions& options = {}, in
     Model current;
     double current_criterion = std::numeric_limits<double>::infinity();
     std::vector<std::string> selection, notes;
-    const df::CandidateGate gate(points);
+    const df::CandidateGate gate(points, options.quantum > 0);
     auto criterion_of = [&](const FitResult& r) {  // ε, when the model needed one, counts as a parameter
         return df::criterion(r.cost, df::parameter_count(r.model) + (r.model_error > 0), points.size());
     };

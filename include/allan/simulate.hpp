@@ -157,16 +157,35 @@ inline void add_term(Eigen::VectorXd& y, const Term& term, double tau0, std::uin
         term);
 }
 
+}  // namespace detail
+
+/// The largest count simulate() takes: 2^40 samples (8 TiB of doubles), beyond any machine's memory; a
+/// caller that knows its memory checks simulation_bytes() against it first.
+inline constexpr std::int64_t max_simulation_count = std::int64_t(1) << 40;
+
+/// About how many bytes simulate() allocates for `count` samples of `model`: the series (8 per sample)
+/// and, with a flicker term, its FFT buffers (about 80 per sample: L <= 2·count points, complex and real).
+inline double simulation_bytes(const Model& model, std::int64_t count) {
+    const bool flicker = std::any_of(model.terms.begin(), model.terms.end(),
+                                     [](const Term& t) { return std::holds_alternative<FlickerNoise>(t); });
+    return static_cast<double>(count) * (flicker ? 88.0 : 8.0);
+}
+
+namespace detail {
+
 inline void check_simulation(double tau0, std::int64_t count) {
     if (!(std::isfinite(tau0) && tau0 > 0))
         throw_invalid_argument("simulate: tau0 must be finite and positive, got " + std::to_string(tau0) + " s");
     if (count < 1) throw_invalid_argument("simulate: the count must be >= 1, got " + std::to_string(count));
+    if (count > max_simulation_count)
+        throw_invalid_argument("simulate: the count " + std::to_string(count) + " exceeds 2^40 samples (8 TiB)");
 }
 
 }  // namespace detail
 
 /// `count` samples at interval tau0 [s] of a model (units of its terms, models.hpp), from `seed`.
-/// Throws invalid_argument for tau0 not finite and positive, count < 1, or a term's invalid parameter.
+/// Throws invalid_argument for tau0 not finite and positive, count < 1 or above max_simulation_count, or a
+/// term's invalid parameter.
 inline Eigen::VectorXd simulate(const Model& model, double tau0, std::int64_t count, std::uint64_t seed) {
     detail::check_simulation(tau0, count);
     Eigen::VectorXd y = Eigen::VectorXd::Zero(count);

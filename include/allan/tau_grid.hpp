@@ -5,8 +5,10 @@
 #include <allan/error.hpp>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -24,18 +26,29 @@ public:
     static TauGrid decade() { return TauGrid(Kind::decade); }
     /// Every m = 1, 2, 3, ...
     static TauGrid all() { return TauGrid(Kind::all); }
-    /// K log-spaced m per decade: m_j = round(10^(j/K)), duplicates removed. @param per_decade K >= 1.
+    /// The largest K of per_decade(): at 10000 per decade every m up to 4000 is on the grid already (use all()).
+    static constexpr int max_per_decade = 10000;
+
+    /// K log-spaced m per decade: m_j = round(10^(j/K)), duplicates removed. @param per_decade 1 <= K <= max_per_decade.
     static TauGrid per_decade(int per_decade) {
-        if (per_decade < 1) detail::throw_invalid_argument("per-decade grid needs K >= 1, got " + std::to_string(per_decade));
+        if (per_decade < 1 || per_decade > max_per_decade)
+            detail::throw_invalid_argument("per-decade grid needs 1 <= K <= " + std::to_string(max_per_decade) + ", got " +
+                                           std::to_string(per_decade));
         TauGrid g(Kind::per_decade);
         g.per_decade_ = per_decade;
         return g;
     }
-    /// Exactly these m (sorted, duplicates removed); each must be >= 1, and a statistic throws if one has no term.
+    /// The largest m of explicit_list(): 2^53, exact as a double τ/τ0, and far beyond any series in memory,
+    /// so that the statistics' 2m, 3m, 4m cannot overflow std::int64_t.
+    static constexpr std::int64_t max_cluster_size = std::int64_t(1) << 53;
+
+    /// Exactly these m (sorted, duplicates removed); each must lie in [1, max_cluster_size], and a statistic
+    /// throws if one has no term.
     static TauGrid explicit_list(std::vector<std::int64_t> m) {
         if (m.empty()) detail::throw_invalid_argument("explicit tau grid is empty");
         for (std::int64_t v : m)
-            if (v < 1) detail::throw_invalid_argument("cluster size m must be >= 1, got " + std::to_string(v));
+            if (v < 1 || v > max_cluster_size)
+                detail::throw_invalid_argument("cluster size m must lie in [1, 2^53], got " + std::to_string(v));
         std::sort(m.begin(), m.end());
         m.erase(std::unique(m.begin(), m.end()), m.end());
         TauGrid g(Kind::explicit_list);
@@ -50,8 +63,11 @@ public:
         if (text == "all") return all();
         const std::string prefix = "per-decade:";
         if (text.compare(0, prefix.size(), prefix) == 0) {
-            const std::string k = text.substr(prefix.size());
-            return per_decade(static_cast<int>(parse_positive(k, text, prefix.size())));
+            const std::int64_t k = parse_positive(text.substr(prefix.size()), text, prefix.size());
+            if (k > max_per_decade)  // checked before narrowing, so that 2147483648 is not read as a negative int
+                detail::throw_invalid_argument("tau grid '" + text + "': per-decade:K needs K <= " + std::to_string(max_per_decade) +
+                                               " (use all for every m), got " + std::to_string(k));
+            return per_decade(static_cast<int>(k));
         }
         std::vector<std::int64_t> m;
         std::size_t start = 0;
@@ -114,13 +130,17 @@ private:
     explicit TauGrid(Kind kind) : kind_(kind) {}
 
     static std::int64_t parse_positive(const std::string& field, const std::string& text, std::size_t offset) {
-        const bool digits = !field.empty() && field.size() <= 18 &&
-                            std::all_of(field.begin(), field.end(), [](char c) { return c >= '0' && c <= '9'; });
-        if (!digits || std::stoll(field) < 1)
-            detail::throw_invalid_argument("tau grid '" + text + "', column " + std::to_string(offset + 1) +
-                                           ": expected octave, decade, all, per-decade:K or a list of "
+        const std::string where = "tau grid '" + text + "', column " + std::to_string(offset + 1);
+        const bool digits = !field.empty() && std::all_of(field.begin(), field.end(), [](char c) { return c >= '0' && c <= '9'; });
+        std::int64_t v = 0;
+        const auto [end, ec] = std::from_chars(field.data(), field.data() + field.size(), v);
+        if (digits && ec == std::errc::result_out_of_range)
+            detail::throw_invalid_argument(where + ": " + field + " is out of range (at most " +
+                                           std::to_string(std::numeric_limits<std::int64_t>::max()) + ")");
+        if (!digits || ec != std::errc() || end != field.data() + field.size() || v < 1)
+            detail::throw_invalid_argument(where + ": expected octave, decade, all, per-decade:K or a list of "
                                            "positive integers m, got '" + field + "'");
-        return std::stoll(field);
+        return v;
     }
 
     Kind kind_;

@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "gap_options.hpp"
 #include "json_output.hpp"
+#include "output_file.hpp"
 #include "progress.hpp"
 #include "solution_options.hpp"
 
@@ -18,6 +19,7 @@
 #include <allan/psd.hpp>
 #include <allan/report/analysis_plots.hpp>
 #include <allan/report/svg_plot.hpp>
+#include <allan/resolution.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -54,6 +56,13 @@ struct AxisAnalysis {
     FitResult fit;   // [m]
     Psd psd;         // [m²/Hz]
     std::optional<PredictiveCheck> check;  // [m]
+    // Why a part could not be computed ("" when it was); analyze reports it and goes on with the others.
+    std::string curve_error, fit_error, check_error, psd_error;
+    Resolution resolution;  // [m] a step lets the automatic fit try quant
+};
+
+struct PlotsWritten {
+    bool allan = false, psd = false;
 };
 
 // The predictive check's series start at seed + 2^32, clear of the bootstrap's seed + b.
@@ -101,51 +110,115 @@ Psd scaled(const Psd& p, double k) {
     return out;
 }
 
+// The message of the allan::error that `part` throws, "" when it throws none: a part of the analysis that
+// cannot be computed is reported and the others go on.
+template <class Part>
+std::string failure_of(Part&& part) {
+    try {
+        part();
+        return "";
+    } catch (const error& e) {
+        return e.what();
+    }
+}
+
 AxisAnalysis analyse_axis(const std::string& name, const Eigen::VectorXd& errors, double tau0, const TauGrid& grid,
                           const AnalyzeOptions& o, const std::optional<Model>& start, Progress& progress) {
-    AxisAnalysis a{name, {}, {}, {}, std::nullopt};
+    AxisAnalysis a{name, {}, {}, {}, std::nullopt, {}, {}, {}, {}, detect_resolution(errors)};
     progress.update(name + ": Allan deviation");
-    a.curve = statistic_curve(Statistic::oadev, errors, tau0, grid, DataKind::rate, IntervalOptions::at(o.ci),
-                              gap_options(o.gaps, DataKind::rate));
+    const GapOptions gaps = gap_options(o.gaps, DataKind::rate);  // a bad option fails the command, not the axis
+    a.curve_error = failure_of([&] {
+        a.curve = statistic_curve(Statistic::oadev, errors, tau0, grid, DataKind::rate, IntervalOptions::at(o.ci), gaps);
+    });
     FitOptions options;
     options.tau0 = tau0;
     options.bootstrap = o.bootstrap;
     options.seed = o.seed;
+    options.quantum = a.resolution.quantum;
     options.on_bootstrap_replica = [&](int done, int all) {
         progress.update(name + ": bootstrap " + std::to_string(done) + "/" + std::to_string(all));
     };
     progress.update(name + (start ? ": fitting" : ": choosing and fitting the model"));
-    a.fit = start ? fit(a.curve, *start, options) : fit_auto(a.curve, options);
+    a.fit_error = a.curve_error.empty() ? failure_of([&] {
+                                            require_fittable_series(errors);  // a constant axis says so
+                                            a.fit = start ? fit(a.curve, *start, options) : fit_auto(a.curve, options);
+                                        })
+                                        : "no Allan deviation to fit";
     if (o.check > 0)
-        a.check = predictive_check(a.curve, a.fit.model, o.check, o.seed + kCheckSeedOffset, [&](int done, int all) {
-            progress.update(name + ": predictive check " + std::to_string(done) + "/" + std::to_string(all));
-        });
+        a.check_error = a.fit_error.empty() ? failure_of([&] {
+            a.check = predictive_check(a.curve, a.fit.model, o.check, o.seed + kCheckSeedOffset, [&](int done, int all) {
+                progress.update(name + ": predictive check " + std::to_string(done) + "/" + std::to_string(all));
+            });
+        })
+                                            : "no fit to check";
     progress.update(name + ": PSD");
-    a.psd = welch_psd(errors, tau0);
+    a.psd_error = failure_of([&] { a.psd = welch_psd(errors, tau0); });
     return a;
+}
+
+// A failure's message without the library's own "fit: " or "psd: " (the table and warning name the part).
+std::string reason(const std::string& why) {
+    for (const char* prefix : {"fit: ", "psd: "})
+        if (why.rfind(prefix, 0) == 0) return why.substr(std::char_traits<char>::length(prefix));
+    return why;
+}
+
+// Each part's failure as a warning line, after the progress line is cleared.
+void warn_of_failures(const AxisAnalysis& a) {
+    const std::pair<const char*, const std::string*> parts[] = {
+        {"no Allan deviation", &a.curve_error}, {"no fit", &a.fit_error}, {"no predictive check", &a.check_error}, {"no PSD", &a.psd_error}};
+    for (const auto& [part, why] : parts)
+        if (!why->empty()) std::cerr << "allan analyze: warning: axis " << a.name << ": " << part << ": " << reason(*why) << "\n";
 }
 
 nlohmann::json axis_json(const io::AxisStatistics& s) {
     return {{"mean", s.mean}, {"std", s.std}, {"rms", s.rms}, {"max", s.max_abs}, {"count", s.count}};
 }
 
-nlohmann::json analysis_json(const AnalyzeOptions& o, const SolutionErrors& read, const std::vector<AxisAnalysis>& axes) {
+// `allan fit`'s object, or {"error": why}; a check that failed is {"error": why} in it.
+nlohmann::json axis_fit_json(const AxisAnalysis& a) {
+    if (!a.fit_error.empty()) return {{"error", a.fit_error}};
+    nlohmann::json fit = fit_json(a.name, a.curve, a.fit, a.check ? &*a.check : nullptr);
+    if (!a.check_error.empty()) fit["check"] = {{"error", a.check_error}};
+    return fit;
+}
+
+// The PSD with the fitted model's density beside each point (none without a fit), or {"error": why}.
+nlohmann::json axis_psd_json(const AxisAnalysis& a, double tau0) {
+    if (!a.psd_error.empty()) return {{"error", a.psd_error}};
+    const std::optional<Model> stationary =
+        a.fit_error.empty() ? std::optional<Model>(continuous_spectrum(a.fit.model)) : std::nullopt;
+    return {{"segments", a.psd.segments},
+            {"skipped", a.psd.skipped},
+            {"segment_length", a.psd.segment_length},
+            {"requested_length", a.psd.requested_length},
+            {"filled", a.psd.filled},
+            {"filled_segments", a.psd.filled_segments},
+            {"points", psd_points_json(a.psd, stationary, tau0)}};
+}
+
+// The reader's notes, then the convergence notes.
+std::vector<std::string> all_notes(const SolutionErrors& read) {
+    std::vector<std::string> notes = read.file.notes;
+    notes.insert(notes.end(), read.notes.begin(), read.notes.end());
+    return notes;
+}
+
+nlohmann::json analysis_json(const AnalyzeOptions& o, const SolutionErrors& read, const std::vector<AxisAnalysis>& axes,
+                             const PlotsWritten& written) {
     const io::ErrorSeries& s = read.errors;
     const io::ErrorStatistics& st = read.statistics;
     nlohmann::json series = nlohmann::json::array();
     for (const AxisAnalysis& a : axes) {
-        const Model stationary = continuous_spectrum(a.fit.model);
         series.push_back({{"name", a.name},
                           {"samples", a.curve.samples},
                           {"gaps", a.curve.gaps},
                           {"gap_rule", gaps_json(a.curve, 0)},
+                          {"resolution", resolution_json(a.resolution)},
                           {"points", curve_points_json(a.curve)},
-                          {"fit", fit_json(a.name, a.curve, a.fit, a.check ? &*a.check : nullptr)},
-                          {"psd",
-                           {{"segments", a.psd.segments},
-                            {"skipped", a.psd.skipped},
-                            {"segment_length", a.psd.segment_length},
-                            {"points", psd_points_json(a.psd, stationary, s.grid.tau0)}}}});
+                          {"fit", axis_fit_json(a)},
+                          {"psd", axis_psd_json(a, s.grid.tau0)}});
+        if (!a.curve_error.empty()) series.back()["error"] = a.curve_error;  // its points are empty
     }
     nlohmann::json out = {
         {"input", o.solution.input},
@@ -159,18 +232,21 @@ nlohmann::json analysis_json(const AnalyzeOptions& o, const SolutionErrors& read
         {"gaps", s.gaps},
         {"filtered", s.filtered},
         {"skipped", read.file.skipped},
+        {"skip_counts", skip_count_map(read.file)},
+        {"notes", all_notes(read)},
         {"unit", "m"},
         {"stat", "oadev"},
         {"confidence", o.ci},
         {"summary",
          {{"E", axis_json(st.e)}, {"N", axis_json(st.n)}, {"U", axis_json(st.u)}, {"cep50", st.cep50}, {"drms2", st.drms2}}},
         {"series", series}};
-    if (!o.plot.empty()) out["plot"] = o.plot;
-    if (!o.psd_plot.empty()) out["psd_plot"] = o.psd_plot;
+    if (written.allan) out["plot"] = o.plot;
+    if (written.psd) out["psd_plot"] = o.psd_plot;
+    if (read.window) out["window"] = window_json(*read.window);
     return out;
 }
 
-void print_accuracy(const AnalyzeOptions& o, const SolutionErrors& read, const DisplayUnit& u) {
+void print_accuracy(const AnalyzeOptions& o, const SolutionErrors& read, const std::vector<AxisAnalysis>& axes, const DisplayUnit& u) {
     const io::ErrorSeries& s = read.errors;
     const io::ErrorStatistics& st = read.statistics;
     const std::string ref = o.solution.ref.empty() && o.solution.ref_ecef.empty() && o.solution.ref_file.empty()
@@ -183,6 +259,8 @@ void print_accuracy(const AnalyzeOptions& o, const SolutionErrors& read, const D
                 static_cast<long long>(s.epochs), s.grid.tau0, static_cast<long long>(s.gaps),
                 static_cast<long long>(s.filtered), static_cast<long long>(read.file.skipped), ref.c_str(),
                 s.reference.lat, s.reference.lon, s.reference.h);
+    std::fputs(solution_file_notes(read.file).c_str(), stdout);
+    if (read.window) std::printf("# %s\n", window_text(*read.window).c_str());
     if (s.gaps > 0)
         std::printf("#   gaps in the Allan terms: %s\n",
                     o.gaps.policy == "strict" ? "strict (a term only if all its epochs are valid)"
@@ -201,6 +279,8 @@ void print_accuracy(const AnalyzeOptions& o, const SolutionErrors& read, const D
                     stats[k]->std * u.per_metre, decimals, stats[k]->rms * u.per_metre, decimals, stats[k]->max_abs * u.per_metre);
     std::printf("  horizontal   CEP50 %.*f %s (median), 2DRMS %.*f %s\n", decimals, st.cep50 * u.per_metre, u.name.c_str(), decimals,
                 st.drms2 * u.per_metre, u.name.c_str());
+    for (const AxisAnalysis& a : axes)
+        if (a.resolution.detected()) std::printf("  %s\n", resolution_text(a.name, a.resolution, "m").c_str());
 }
 
 // The overlapping Allan deviation at τ = 1, 2, 5 × 10^k samples, with its interval, per axis.
@@ -208,14 +288,19 @@ void print_allan_table(const std::vector<AxisAnalysis>& axes, const DisplayUnit&
     std::printf("\nAllan deviation [%s], overlapping, %.1f %% intervals\n         tau [s]", u.name.c_str(), 100 * ci);
     for (const AxisAnalysis& a : axes) std::printf("   %-26s", a.name.c_str());
     std::printf("\n");
-    const Curve& first = axes.front().curve;
+    const Curve& first = std::max_element(axes.begin(), axes.end(), [](const AxisAnalysis& a, const AxisAnalysis& b) {
+                             return a.curve.size() < b.curve.size();
+                         })->curve;  // the longest: an axis may have none
     for (std::size_t i = 0; i < first.size(); ++i) {
         std::int64_t m = first[i].m;
         while (m % 10 == 0) m /= 10;
         if (m != 1 && m != 2 && m != 5) continue;
         std::printf("  %14.6g", first[i].tau);
         for (const AxisAnalysis& a : axes) {
-            if (i >= a.curve.size() || a.curve[i].m != first[i].m) continue;  // the axes share their epochs, so their m
+            if (i >= a.curve.size() || a.curve[i].m != first[i].m) {  // the axes share their epochs, so their m
+                std::printf("   %-26s", "");
+                continue;
+            }
             const CurvePoint& p = a.curve[i];
             char cell[64];
             std::snprintf(cell, sizeof cell, "%.4g [%.4g, %.4g]", p.dev() * u.per_metre, p.ci_lo * u.per_metre, p.ci_hi * u.per_metre);
@@ -223,14 +308,21 @@ void print_allan_table(const std::vector<AxisAnalysis>& axes, const DisplayUnit&
         }
         std::printf("\n");
     }
+    for (const AxisAnalysis& a : axes)
+        if (!a.curve_error.empty()) std::printf("  %-4s  not computed: %s\n", a.name.c_str(), reason(a.curve_error).c_str());
 }
 
 // Niu et al. (2013) Table 3's content: each axis's terms, coefficient ± sd, in the display unit.
 void print_model_table(const std::vector<AxisAnalysis>& axes, const DisplayUnit& u) {
+    const auto fitted = std::find_if(axes.begin(), axes.end(), [](const AxisAnalysis& a) { return a.fit_error.empty(); });
     std::printf("\nnoise model per axis (fit on the overlapping Allan variance; sd: %s)\n"
                 "  axis  term     parameter          value           sd  unit\n",
-                axes.front().fit.uncertainty.c_str());
+                fitted == axes.end() ? "none" : fitted->fit.uncertainty.c_str());
     for (const AxisAnalysis& a : axes) {
+        if (!a.fit_error.empty()) {
+            std::printf("  %-4s  no fit: %s\n", a.name.c_str(), reason(a.fit_error).c_str());
+            continue;
+        }
         for (const FittedParameter& p : a.fit.parameters) {
             const double k = p.role == ParameterRole::amplitude ? u.per_metre : 1.0;  // times and frequencies keep their unit
             const std::string flag = p.identifiable ? "" : "  (not identifiable" + (p.note.empty() ? "" : ": " + p.note) + ")";
@@ -243,22 +335,46 @@ void print_model_table(const std::vector<AxisAnalysis>& axes, const DisplayUnit&
                     a.fit.cost, a.fit.points_used, a.fit.model_error);
         std::printf("  %-4s  %s\n", a.name.c_str(), verdict_text(a.fit.verdict).c_str());
         if (a.check) std::printf("  %-4s  %s\n", a.name.c_str(), check_text(a.curve, *a.check).c_str());
+        if (!a.check_error.empty()) std::printf("  %-4s  no predictive check: %s\n", a.name.c_str(), reason(a.check_error).c_str());
     }
+}
+
+// What each axis's PSD used, shown when gaps changed it or it could not be computed (the plot shows it).
+void print_psd_notes(const std::vector<AxisAnalysis>& axes) {
+    const auto notable = [](const AxisAnalysis& a) {
+        return !a.psd_error.empty() || a.psd.skipped > 0 || a.psd.filled > 0 || a.psd.segment_length < a.psd.requested_length;
+    };
+    if (std::none_of(axes.begin(), axes.end(), notable)) return;
+    std::printf("\nPSD per axis (Welch; gaps filled for the PSD only)\n");
+    for (const AxisAnalysis& a : axes)
+        std::printf("  %-4s  %s\n", a.name.c_str(), a.psd_error.empty() ? psd_summary(a.psd).c_str() : ("not computed: " + reason(a.psd_error)).c_str());
 }
 
 std::string file_name(const std::string& path) { return path.substr(path.find_last_of('/') + 1); }
 
-void write_plots(const AnalyzeOptions& o, const std::vector<AxisAnalysis>& axes, double tau0, const DisplayUnit& u) {
-    if (!o.plot.empty()) {
-        std::vector<report::AxisCurve> curves;
-        for (const AxisAnalysis& a : axes) curves.push_back({a.name, scaled(a.curve, u.per_metre), scaled(a.fit.model, u.per_metre)});
+// The fitted model in the display unit, where there is one.
+std::optional<Model> shown_model(const AxisAnalysis& a, const DisplayUnit& u) {
+    return a.fit_error.empty() ? std::optional<Model>(scaled(a.fit.model, u.per_metre)) : std::nullopt;
+}
+
+// Each plot holds the axes that have its part; a plot with none is not written (run_analyze says so).
+PlotsWritten write_plots(const AnalyzeOptions& o, const std::vector<AxisAnalysis>& axes, double tau0, const DisplayUnit& u) {
+    PlotsWritten written;
+    std::vector<report::AxisCurve> curves;
+    std::vector<report::AxisPsd> psds;
+    for (const AxisAnalysis& a : axes) {
+        if (a.curve_error.empty()) curves.push_back({a.name, scaled(a.curve, u.per_metre), shown_model(a, u)});
+        if (a.psd_error.empty()) psds.push_back({a.name, scaled(a.psd, u.per_metre), shown_model(a, u)});
+    }
+    if (!o.plot.empty() && !curves.empty()) {
         report::write_svg(report::allan_deviation_plot(curves, tau0, u.name, "Allan deviation of the E, N, U errors: " + file_name(o.solution.input)), o.plot);
+        written.allan = true;
     }
-    if (!o.psd_plot.empty()) {
-        std::vector<report::AxisPsd> psds;
-        for (const AxisAnalysis& a : axes) psds.push_back({a.name, scaled(a.psd, u.per_metre), scaled(a.fit.model, u.per_metre)});
+    if (!o.psd_plot.empty() && !psds.empty()) {
         report::write_svg(report::psd_plot(psds, tau0, u.name, "PSD of the E, N, U errors: " + file_name(o.solution.input)), o.psd_plot);
+        written.psd = true;
     }
+    return written;
 }
 
 void run_analyze(const AnalyzeOptions& o) {
@@ -267,6 +383,8 @@ void run_analyze(const AnalyzeOptions& o) {
     require_check_option(o.check);
     const TauGrid grid = TauGrid::parse(o.taus);  // a bad grid fails before the file is read
     const std::optional<Model> start = o.model == "auto" ? std::nullopt : std::optional<Model>(parse_model(o.model));
+    require_distinct_files({{"--input", o.solution.input}, {"--ref-file", o.solution.ref_file}},
+                           {{"--plot", o.plot}, {"--psd-plot", o.psd_plot}});
 
     Progress progress("allan analyze");
     progress.update("reading " + o.solution.input);
@@ -275,29 +393,30 @@ void run_analyze(const AnalyzeOptions& o) {
     std::vector<AxisAnalysis> axes;
     const std::pair<const char*, const Eigen::VectorXd*> series[] = {
         {"E", &read.errors.e}, {"N", &read.errors.n}, {"U", &read.errors.u}};
-    for (const auto& [name, values] : series) {
-        try {
-            axes.push_back(analyse_axis(name, *values, tau0, grid, o, start, progress));
-        } catch (const invalid_argument& e) {
-            throw invalid_argument(o.solution.input + ", axis " + name + ": " + e.what());
-        }
-    }
+    for (const auto& [name, values] : series) axes.push_back(analyse_axis(name, *values, tau0, grid, o, start, progress));
     const DisplayUnit u = display_unit(o.unit, read.statistics);
     progress.update("writing the plots");
-    write_plots(o, axes, tau0, u);
+    const PlotsWritten written = write_plots(o, axes, tau0, u);
     progress.clear();
-    for (const AxisAnalysis& a : axes)
-        if (!a.fit.verdict.acceptable) std::cerr << "allan analyze: warning: axis " << a.name << ": " << a.fit.verdict.warning << "\n";
+    if (!o.json) print_notes("analyze", read.notes);
+    for (const AxisAnalysis& a : axes) {
+        warn_of_failures(a);
+        if (a.fit_error.empty() && !a.fit.verdict.acceptable)
+            std::cerr << "allan analyze: warning: axis " << a.name << ": " << a.fit.verdict.warning << "\n";
+    }
+    if (!o.plot.empty() && !written.allan) std::cerr << "allan analyze: warning: no axis has an Allan deviation: " << o.plot << " not written\n";
+    if (!o.psd_plot.empty() && !written.psd) std::cerr << "allan analyze: warning: no axis has a PSD: " << o.psd_plot << " not written\n";
     if (o.json) {
-        std::cout << analysis_json(o, read, axes).dump() << "\n";
+        std::cout << analysis_json(o, read, axes, written).dump() << "\n";
         return;
     }
-    print_accuracy(o, read, u);
+    print_accuracy(o, read, axes, u);
     print_allan_table(axes, u, o.ci);
     print_model_table(axes, u);
-    if (!o.plot.empty() || !o.psd_plot.empty()) std::printf("\n");
-    if (!o.plot.empty()) std::printf("Allan plot written to %s\n", o.plot.c_str());
-    if (!o.psd_plot.empty()) std::printf("PSD plot written to %s\n", o.psd_plot.c_str());
+    print_psd_notes(axes);
+    if (written.allan || written.psd) std::printf("\n");
+    if (written.allan) std::printf("Allan plot written to %s\n", o.plot.c_str());
+    if (written.psd) std::printf("PSD plot written to %s\n", o.psd_plot.c_str());
 }
 
 }  // namespace
@@ -316,8 +435,8 @@ void add_analyze_command(CLI::App& app) {
     cmd->add_option("--seed", o->seed, "seed of the bootstrap and predictive-check series (default 1)");
     cmd->add_option("--unit", o->unit, "unit of the table and plots: auto (mm below 0.5 m std, else m), mm or m; JSON is in m")
         ->check(CLI::IsMember({"auto", "mm", "m"}));
-    cmd->add_option("--plot", o->plot, "write the Allan deviation plot (SVG) to this file");
-    cmd->add_option("--psd-plot", o->psd_plot, "write the PSD plot (SVG) to this file");
+    cmd->add_option("--plot", o->plot, "write the Allan deviation plot (SVG) to this file (never an input, nor --psd-plot's)");
+    cmd->add_option("--psd-plot", o->psd_plot, "write the PSD plot (SVG) to this file (never an input, nor --plot's)");
     cmd->add_flag("--json", o->json, "print JSON instead of the tables");
     add_gap_options(*cmd, o->gaps, false);
     cmd->callback([o] { run_analyze(*o); });

@@ -4,8 +4,10 @@
 #include "gap_options.hpp"
 #include "json_output.hpp"
 #include "series_input.hpp"
+#include "text_format_option.hpp"
 
 #include <allan/deviation.hpp>
+#include <allan/resolution.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -33,6 +35,8 @@ struct DevOptions {
     bool json = false;
     bool tau0_given = false, columns_given = false, kind_given = false;
     GapChoice gaps;
+    WindowOptions window;
+    io::TextFormat text_format;
 };
 
 Curve compute(const DevOptions& o, Eigen::VectorXd data, const TauGrid& grid, std::int64_t& filled) {
@@ -63,14 +67,19 @@ std::string format_row(const CurvePoint& p) {
 }
 
 void print_table(const DevOptions& o, const std::vector<std::string>& names, const std::vector<Curve>& curves,
-                 const std::vector<std::int64_t>& filled) {
+                 const std::vector<std::int64_t>& filled, const LoadedSeries& loaded, const std::vector<Resolution>& resolution) {
     std::cout << "# allan dev: stat=" << o.stat << " kind=" << o.kind << " tau0=" << o.tau0 << " s  confidence=" << o.ci
               << "  input=" << o.input << "\n";
+    if (loaded.window) std::cout << "# " << window_text(*loaded.window) << "\n";
     for (std::size_t s = 0; s < curves.size(); ++s) {
         const Curve& c = curves[s];
         std::cout << "# series " << names[s] << ": " << c.samples << " samples, " << c.gaps << " missing";
         if (c.gaps > 0 || filled[s] > 0) std::cout << ", gaps " << gaps_text(c, filled[s]);
-        std::cout << "\n"
+        std::cout << "\n";
+        if (resolution[s].detected())
+            std::cout << "# " << resolution_text((loaded.from_solution ? "" : "column ") + names[s], resolution[s], loaded.from_solution ? "m" : "")
+                      << "\n";
+        std::cout
                   << "#          m         tau [s]           ci_lo             dev           ci_hi  alpha id       "
                      "    edf          n  eq.2 [%]\n";
         for (const CurvePoint& p : c) std::cout << format_row(p);
@@ -78,15 +87,18 @@ void print_table(const DevOptions& o, const std::vector<std::string>& names, con
 }
 
 void print_json(const DevOptions& o, const std::vector<std::string>& names, const std::vector<Curve>& curves,
-                const std::vector<std::int64_t>& filled) {
+                const std::vector<std::int64_t>& filled, const LoadedSeries& loaded, const std::vector<Resolution>& resolution) {
     nlohmann::json series = nlohmann::json::array();
     for (std::size_t s = 0; s < curves.size(); ++s) {
         const nlohmann::json points = curve_points_json(curves[s]);
         series.push_back({{"name", names[s]}, {"samples", curves[s].samples}, {"gaps", curves[s].gaps},
-                          {"gap_rule", gaps_json(curves[s], filled[s])}, {"points", points}});
+                          {"gap_rule", gaps_json(curves[s], filled[s])}, {"resolution", resolution_json(resolution[s])},
+                          {"points", points}});
     }
-    const nlohmann::json out = {
+    nlohmann::json out = {
         {"stat", o.stat}, {"kind", o.kind}, {"tau0", o.tau0}, {"confidence", o.ci}, {"series", series}};
+    if (loaded.window) out["window"] = window_json(*loaded.window);
+    if (loaded.from_solution) out["notes"] = loaded.notes;
     std::cout << out.dump() << "\n";
 }
 
@@ -95,15 +107,17 @@ void run(const DevOptions& given) {
         throw invalid_argument("--ci must lie strictly between 0 and 1, got " + std::to_string(given.ci));
     const TauGrid grid = TauGrid::parse(given.taus);
     const LoadedSeries loaded = load_series({given.input, given.columns.empty() ? std::vector<int>{given.column} : given.columns,
-                                             given.tau0, given.tau0_given, given.columns_given, given.kind_given});
+                                             given.tau0, given.tau0_given, given.columns_given, given.kind_given, given.window, given.text_format});
     DevOptions o = given;
     o.tau0 = loaded.tau0;
     if (loaded.from_solution) o.kind = "rate";
     std::vector<std::string> names;
     std::vector<Curve> curves;
     std::vector<std::int64_t> filled;
+    std::vector<Resolution> resolution;
     for (const NamedSeries& s : loaded.series) {
         names.push_back(s.name);
+        resolution.push_back(detect_resolution(s.values));
         try {
             filled.push_back(0);
             curves.push_back(compute(o, s.values, grid, filled.back()));
@@ -111,10 +125,12 @@ void run(const DevOptions& given) {
             throw invalid_argument(o.input + ", " + (loaded.from_solution ? "series " : "column ") + s.name + ": " + e.what());
         }
     }
-    if (o.json)
-        print_json(o, names, curves, filled);
-    else
-        print_table(o, names, curves, filled);
+    if (o.json) {
+        print_json(o, names, curves, filled, loaded, resolution);
+    } else {
+        print_notes("dev", loaded.notes);
+        print_table(o, names, curves, filled, loaded, resolution);
+    }
 }
 
 }  // namespace
@@ -123,8 +139,8 @@ void add_dev_command(CLI::App& app) {
     auto o = std::make_shared<DevOptions>();
     CLI::App* dev = app.add_subcommand("dev", "Allan-family deviation of text series");
     dev->add_option("--input", o->input, "text series (one value per line or columns; .gz accepted)")->required();
-    auto* column = dev->add_option("--column", o->column, "1-based column to read (default 1)")->check(CLI::PositiveNumber);
-    dev->add_option("--columns", o->columns, "several 1-based columns, comma-separated")
+    auto* column = dev->add_option("--column", o->column, "column to read, counting from 1 (default 1)")->check(CLI::PositiveNumber);
+    dev->add_option("--columns", o->columns, "several columns, counting from 1, comma-separated")
         ->delimiter(',')
         ->check(CLI::PositiveNumber)
         ->excludes(column);
@@ -140,6 +156,8 @@ void add_dev_command(CLI::App& app) {
         ->check(CLI::Range(-2, 2));
     dev->add_flag("--json", o->json, "print JSON instead of a table");
     add_gap_options(*dev, o->gaps);
+    add_window_options(*dev, o->window);
+    add_text_format_options(*dev, o->text_format);
     dev->callback([o, dev] {
         o->tau0_given = dev->count("--tau0") > 0;
         o->columns_given = dev->count("--column") + dev->count("--columns") > 0;

@@ -7,12 +7,14 @@
 #include "json_output.hpp"
 #include "progress.hpp"
 #include "series_input.hpp"
+#include "text_format_option.hpp"
 
 #include <allan/deviation.hpp>
 #include <allan/error.hpp>
 #include <allan/fit.hpp>
 #include <allan/fit_check.hpp>
 #include <allan/model_spec.hpp>
+#include <allan/resolution.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -44,6 +46,8 @@ struct FitCommandOptions {
     bool json = false;
     bool tau0_given = false, columns_given = false, kind_given = false;
     GapChoice gaps;
+    WindowOptions window;
+    io::TextFormat text_format;
 };
 
 struct Fitted {
@@ -51,6 +55,8 @@ struct Fitted {
     Curve curve;
     FitResult fit;
     std::optional<PredictiveCheck> check;
+    Resolution resolution;               // of the series: a step lets the automatic fit try quant
+    std::optional<WindowReport> window;  // of its input
 };
 
 // The predictive check's series start at seed + 2^32, clear of the bootstrap's seed + b.
@@ -97,21 +103,27 @@ void run_fit(const FitCommandOptions& o) {
     const Model start = automatic ? Model{} : parse_model(o.model);
     const TauGrid grid = TauGrid::parse(o.taus);
     std::vector<Fitted> fits;
+    std::vector<std::string> notes;  // the solutions' convergence notes
     Progress progress("allan fit");
     for (const std::string& input : o.inputs) {
-        const LoadedSeries loaded = load_series({input, o.columns, o.tau0, o.tau0_given, o.columns_given, o.kind_given});
+        const LoadedSeries loaded = load_series({input, o.columns, o.tau0, o.tau0_given, o.columns_given, o.kind_given, o.window, o.text_format});
+        for (const std::string& note : loaded.notes) notes.push_back(o.inputs.size() > 1 ? input + ": " + note : note);
         const DataKind kind = !loaded.from_solution && o.kind == "phase" ? DataKind::phase : DataKind::rate;
         for (const NamedSeries& s : loaded.series) {
             const std::string name = o.inputs.size() > 1 ? input + ":" + s.name : s.name;
             try {
                 Eigen::VectorXd values = s.values;
                 apply_fill(o.gaps, kind, values);
+                require_fittable_series(values);  // "the series is constant (every value is X)", not a failed start
                 Fitted f{name,
                          statistic_curve(parse_statistic(o.stat), values, loaded.tau0, grid, kind, IntervalOptions{},
                                          gap_options(o.gaps, kind)),
                          {},
-                         std::nullopt};
+                         std::nullopt,
+                         detect_resolution(s.values),
+                         loaded.window};
                 FitOptions options;
+                options.quantum = f.resolution.quantum;
                 options.tau0 = kind == DataKind::rate ? loaded.tau0 : 0.0;
                 options.bootstrap = o.bootstrap;
                 options.seed = o.seed;
@@ -131,6 +143,7 @@ void run_fit(const FitCommandOptions& o) {
         }
     }
     progress.clear();
+    if (!o.json) print_notes("fit", notes);
     for (const Fitted& f : fits)
         if (!f.fit.verdict.acceptable)
             std::cerr << "allan fit: warning: series " << f.name << ": " << f.fit.verdict.warning << "\n";
@@ -138,15 +151,22 @@ void run_fit(const FitCommandOptions& o) {
     const std::vector<std::string> rows = repeatability_rows(fits, repeat);
     if (o.json) {
         nlohmann::json series = nlohmann::json::array();
-        for (const Fitted& f : fits) series.push_back(fit_json(f.name, f.curve, f.fit, f.check ? &*f.check : nullptr));
+        for (const Fitted& f : fits) {
+            series.push_back(fit_json(f.name, f.curve, f.fit, f.check ? &*f.check : nullptr));
+            series.back()["resolution"] = resolution_json(f.resolution);
+            if (f.window) series.back()["window"] = window_json(*f.window);
+        }
         nlohmann::json out = {{"stat", o.stat}, {"series", series}};
         if (!repeat.empty()) out["repeatability"] = repeat;
+        if (!notes.empty()) out["notes"] = notes;
         std::cout << out.dump() << "\n";
         return;
     }
     for (const Fitted& f : fits) {
         std::printf("# series %s: %s\n#   cost %.3g over %d points, model error %.2g; sd: %s\n", f.name.c_str(), to_string(f.fit.model).c_str(),
                     f.fit.cost, f.fit.points_used, f.fit.model_error, f.fit.uncertainty.c_str());
+        if (f.window) std::printf("#   %s\n", window_text(*f.window).c_str());
+        if (f.resolution.detected()) std::printf("#   %s\n", resolution_text("series " + f.name, f.resolution, "").c_str());
         for (const std::string& note : f.fit.notes) std::printf("#   note: %s\n", note.c_str());
         for (const FittedParameter& p : f.fit.parameters)
             std::printf("    %-7s %-6s %14.6e  ± %12.4e%s\n", p.term.c_str(), p.name.c_str(), p.value, p.sd,
@@ -166,7 +186,7 @@ void add_fit_command(CLI::App& app) {
     auto o = std::make_shared<FitCommandOptions>();
     CLI::App* cmd = app.add_subcommand("fit", "noise model of each series: terms, coefficients and their sd");
     cmd->add_option("--input", o->inputs, "text series or GNSS solution file; give several for repeatability")->required();
-    cmd->add_option("--columns", o->columns, "1-based columns of a text series (default 1)")->delimiter(',')->check(CLI::PositiveNumber);
+    cmd->add_option("--columns", o->columns, "columns of a text series, counting from 1 (default 1)")->delimiter(',')->check(CLI::PositiveNumber);
     cmd->add_option("--kind", o->kind, "rate or phase")->check(CLI::IsMember({"rate", "phase"}));
     cmd->add_option("--tau0", o->tau0, "sample interval in seconds (default 1; a solution file gives its own)");
     cmd->add_option("--model", o->model, "auto, or a SPEC whose values are starting guesses");
@@ -180,6 +200,8 @@ void add_fit_command(CLI::App& app) {
     cmd->add_option("--seed", o->seed, "seed of the bootstrap and predictive-check series (default 1)");
     cmd->add_flag("--json", o->json, "print JSON instead of a table");
     add_gap_options(*cmd, o->gaps);
+    add_window_options(*cmd, o->window);
+    add_text_format_options(*cmd, o->text_format);
     cmd->callback([o, cmd] {
         o->tau0_given = cmd->count("--tau0") > 0;
         o->columns_given = cmd->count("--columns") > 0;

@@ -6,8 +6,49 @@
 
 #include <CLI/CLI.hpp>
 
+#include <charconv>
+#include <cstdint>
 #include <exception>
+#include <limits>
 #include <iostream>
+#include <string>
+#include <type_traits>
+
+namespace {
+
+// The text of an integer option, checked before CLI11 converts it: CLI11 2.1's strtoull reads "-1" as
+// 2^64 − 1 and clamps an overflow to the largest value, and base 0 reads "010" as octal.
+template <class Int>
+std::string decimal_integer_error(const std::string& text) {
+    const char* first = text.data();
+    const char* last = first + text.size();
+    if (first != last && *first == '+') ++first;
+    Int value{};
+    const auto [end, ec] = std::from_chars(first, last, value);
+    if (ec == std::errc::result_out_of_range)
+        return "'" + text + "' is out of range [" + std::to_string(std::numeric_limits<Int>::min()) + ", " +
+               std::to_string(std::numeric_limits<Int>::max()) + "]";
+    const bool octal_or_hex = last - first > 1 && *first == '0';
+    if (first == last || ec != std::errc() || end != last || octal_or_hex)
+        return "'" + text + "' is not a " + (std::is_signed_v<Int> ? "decimal integer" : "non-negative decimal integer");
+    return "";
+}
+
+// Every integer option of every subcommand gets the check above (CLI11 names the option in the error).
+void check_integer_options(CLI::App& app) {
+    for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+        for (CLI::Option* option : sub->get_options()) {
+            const std::string type = option->get_type_name();
+            if (type.rfind("INT", 0) == 0)
+                option->check(CLI::Validator(decimal_integer_error<std::int64_t>, ""));
+            else if (type.rfind("UINT", 0) == 0)
+                option->check(CLI::Validator(decimal_integer_error<std::uint64_t>, ""));
+        }
+        check_integer_options(*sub);
+    }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
     CLI::App app{"allan: Allan-variance analysis of GNSS positioning errors and other error series"};
@@ -20,6 +61,7 @@ int main(int argc, char** argv) {
     allan::cli::add_model_command(app);
     allan::cli::add_psd_command(app);
     allan::cli::add_simulate_command(app);
+    check_integer_options(app);
     try {
         // CLI11 reports an unknown first word only as "a subcommand is required"; name it instead.
         if (argc > 1 && argv[1][0] != '-') {

@@ -2,6 +2,7 @@
 // series; `allan simulate`: a series of the model.
 
 #include "commands.hpp"
+#include "output_file.hpp"
 
 #include <allan/error.hpp>
 #include <allan/model_spec.hpp>
@@ -11,15 +12,17 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>
 #include <string>
 #include <variant>
 #include <vector>
+
+#include <unistd.h>
 
 namespace allan::cli {
 namespace {
@@ -95,21 +98,44 @@ struct SimulateOptions {
     std::string output;
 };
 
+// Refuses a --n below 1 or beyond what this machine's memory holds, before anything is allocated.
+void check_count(const Model& model, std::int64_t count) {
+    if (count < 1) throw invalid_argument("--n (the sample count) must be at least 1, got " + std::to_string(count));
+    const double memory = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGESIZE));
+    const double needed = simulation_bytes(model, count);
+    if (needed > std::min(memory, static_cast<double>(max_simulation_count) * 8.0))
+        throw invalid_argument("--n " + std::to_string(count) + ": the series would need about " + detail::models::number(needed / 1e9) +
+                               " GB, more than this machine's " + detail::models::number(std::floor(memory / 1e9)) + " GB of memory");
+}
+
 void run_simulate(const SimulateOptions& o) {
-    const Eigen::VectorXd y = simulate(parse_model(o.spec), o.tau0, o.count, o.seed);
-    std::ofstream file;
-    if (!o.output.empty()) {
-        file.open(o.output);
-        if (!file) throw invalid_argument(o.output + ": cannot open for writing");
-    }
-    std::ostream& out = o.output.empty() ? std::cout : file;
+    const Model model = parse_model(o.spec);
+    check_count(model, o.count);
+    const Eigen::VectorXd y = simulate(model, o.tau0, o.count, o.seed);
+    // A file is written through a temporary one beside it, renamed once complete (output_file.hpp).
+    std::optional<OutputFile> file;
+    if (!o.output.empty()) file.emplace(o.output);
+    std::string chunk;
+    const auto flush = [&] {
+        if (file)
+            file->write(chunk);
+        else
+            std::cout << chunk;
+        chunk.clear();
+    };
     char line[40];
     for (Eigen::Index k = 0; k < y.size(); ++k) {
         std::snprintf(line, sizeof line, "%.17g\n", y(k));
-        out << line;
+        chunk += line;
+        if (chunk.size() > (1 << 16)) flush();
     }
-    out.flush();
-    if (!out) throw invalid_argument((o.output.empty() ? std::string("standard output") : o.output) + ": write failed");
+    flush();
+    if (file) {
+        file->commit();
+        return;
+    }
+    std::cout.flush();
+    if (!std::cout) throw invalid_argument("standard output: write failed");
 }
 
 }  // namespace

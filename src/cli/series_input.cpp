@@ -2,35 +2,171 @@
 
 #include <allan/error.hpp>
 #include <allan/io/file_text.hpp>
-#include <allan/io/gnss_errors.hpp>
 #include <allan/io/solution_reader.hpp>
 #include <allan/io/text_series.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <iostream>
 #include <optional>
 #include <string>
 
 namespace allan::cli {
+namespace {
+
+// Seconds as a user writes them: 600, 0.5, 1e+06.
+std::string seconds(double s) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.10g", s);
+    return text;
+}
+
+// "--skip 600 s --duration 3000 s", as the options were given.
+std::string window_options_text(const io::TimeWindow& w) {
+    return "--skip " + seconds(w.skip) + " s" + (std::isinf(w.duration) ? "" : " --duration " + seconds(w.duration) + " s");
+}
+
+// x rounded up to two significant digits: 573 → 580, a --skip that reads as chosen by hand.
+double round_up_two_digits(double x) {
+    if (!(x > 0)) return 0;
+    const double unit = std::pow(10.0, std::floor(std::log10(x)) - 1);
+    return std::ceil(x / unit * (1 - 1e-12)) * unit;
+}
+
+// Samples [first, end) of a text series at `tau0` inside the window: sample k lies at k·tau0 (to 1e-6·tau0,
+// as TimeWindow::contains), so that --skip 600 at 1 s keeps sample 600 on.
+std::pair<Eigen::Index, Eigen::Index> window_range(const io::TimeWindow& w, double tau0, Eigen::Index n) {
+    const auto index = [&](double t) {
+        return static_cast<Eigen::Index>(std::clamp(std::ceil(t / tau0 - 1e-6), 0.0, static_cast<double>(n)));
+    };
+    const Eigen::Index first = index(w.skip);
+    return {first, std::isinf(w.duration) ? n : std::max(first, index(w.skip + w.duration))};
+}
+
+// The chosen columns' window; throws with the numbers when fewer than 2 samples are left.
+WindowReport window_text_series(const SeriesRequest& r, std::vector<NamedSeries>& series) {
+    const io::TimeWindow w = r.window.window();
+    const Eigen::Index n = series.front().values.size();
+    if (!(std::isfinite(r.tau0) && r.tau0 > 0)) throw invalid_argument("--tau0 must be finite and positive to place --skip and --duration");
+    const auto [first, end] = window_range(w, r.tau0, n);
+    if (end - first < 2)
+        throw invalid_argument(r.input + ": " + window_options_text(w) + " leaves " + std::to_string(end - first) + " of " +
+                               std::to_string(n) + " samples (sample k at k·tau0, tau0 " + seconds(r.tau0) +
+                               " s: the series spans " + seconds(static_cast<double>(std::max<Eigen::Index>(n - 1, 0)) * r.tau0) +
+                               " s): at least 2 are needed");
+    for (NamedSeries& s : series) s.values = Eigen::VectorXd(s.values.segment(first, end - first));
+    WindowReport report;
+    report.window = w;
+    report.start = static_cast<double>(first) * r.tau0;
+    report.first_sample = first;
+    report.samples = end - first;
+    report.of = n;
+    return report;
+}
+
+}  // namespace
+
+io::TimeWindow WindowOptions::window() const {
+    io::TimeWindow w;
+    if (skip) w.skip = *skip;
+    if (duration) {
+        if (std::isinf(*duration)) throw invalid_argument("--duration " + seconds(*duration) + ": must be a finite number of seconds > 0");
+        w.duration = *duration;
+    }
+    w.validate();
+    return w;
+}
+
+void add_window_options(CLI::App& cmd, WindowOptions& o, bool solution_only) {
+    const std::string where = solution_only ? "the first epoch" : "the first epoch (a text series: sample k lies at k*tau0)";
+    const std::string when = " The window applies to a solution's epochs before gridding and before the mean reference.";
+    cmd.add_option("--skip", o.skip, "seconds from " + where + " to leave out (e.g. a receiver's convergence)." + when);
+    cmd.add_option("--duration", o.duration, "seconds to keep after the --skip (default: to the end)");
+}
+
+nlohmann::json window_json(const WindowReport& r) {
+    nlohmann::json j = {{"skip", r.window.skip},
+                        {"duration", std::isinf(r.window.duration) ? nlohmann::json(nullptr) : nlohmann::json(r.window.duration)},
+                        {"start", r.start},
+                        {"samples", r.samples}};
+    if (r.first_epoch) {
+        j["first_epoch"] = *r.first_epoch;
+        j["epochs"] = r.epochs;
+    } else {
+        j["first_sample"] = r.first_sample;
+    }
+    return j;
+}
+
+std::string window_text(const WindowReport& r) {
+    const std::string kept = r.first_epoch ? std::to_string(r.epochs) + " of " + std::to_string(r.of) + " epochs"
+                                           : std::to_string(r.samples) + " of " + std::to_string(r.of) + " samples";
+    return "window: " + window_options_text(r.window) + ": " + kept + ", from " + seconds(r.start) + " s after the first";
+}
+
+WindowReport solution_window(const io::TimeWindow& window, const io::SolutionFile& whole, const io::SolutionFile& kept,
+                             const io::ErrorSeries& errors) {
+    WindowReport r;
+    r.window = window;
+    r.start = kept.epochs.front().time - whole.epochs.front().time;
+    r.first_epoch = kept.epochs.front().time;
+    r.samples = errors.grid.slots;
+    r.of = static_cast<std::int64_t>(whole.epochs.size());
+    r.epochs = static_cast<std::int64_t>(kept.epochs.size());
+    return r;
+}
+
+std::vector<std::string> convergence_notes(const std::vector<NamedSeries>& axes, double tau0, double skip) {
+    std::vector<std::string> notes;
+    for (const NamedSeries& a : axes) {
+        const io::Convergence c = io::detect_convergence(a.values, tau0);
+        if (!c.found) continue;
+        char text[200];
+        std::snprintf(text, sizeof text, "the first 10 %% of %s has an sd %.1f\u00d7 the rest (convergence?): consider --skip %s",
+                      a.name.c_str(), c.ratio, seconds(round_up_two_digits(skip + c.settled)).c_str());
+        notes.emplace_back(text);
+    }
+    return notes;
+}
+
+void print_notes(const std::string& command, const std::vector<std::string>& notes) {
+    for (const std::string& note : notes) std::cerr << "allan " << command << ": note: " << note << "\n";
+}
+
+std::string resolution_text(const std::string& name, const Resolution& r, const std::string& unit) {
+    if (!r.detected()) return "";
+    char step[32];
+    std::snprintf(step, sizeof step, "%.6g", r.quantum);
+    return "resolution: " + name + " is quantised in steps of " + step + (unit.empty() ? "" : " " + unit);
+}
+
+nlohmann::json resolution_json(const Resolution& r) { return r.detected() ? nlohmann::json(r.quantum) : nlohmann::json(nullptr); }
 
 LoadedSeries load_series(const SeriesRequest& r) {
     LoadedSeries out;
+    const io::TimeWindow window = r.window.window();  // a bad window fails before the file is read
     const std::string text = io::read_file_text(r.input);  // once: detection, then the solution or text parser
     if (const std::optional<io::SolutionFile> file = io::parse_solution_if_recognised(text, r.input)) {
         if (r.columns_given || r.kind_given)
             throw invalid_argument(r.input + " is a solution file: its series are E, N, U (no --column, --columns or --kind)");
-        const io::ErrorSeries s = io::gnss_errors(*file, io::ReferenceChoice::mean());
+        const io::SolutionFile kept = io::apply_window(*file, window);
+        const io::ErrorSeries s = io::gnss_errors(kept, io::ReferenceChoice::mean());
         if (r.tau0_given && std::abs(r.tau0 - s.grid.tau0) > 1e-9 * s.grid.tau0)
             throw invalid_argument(r.input + ": --tau0 " + std::to_string(r.tau0) + " s disagrees with the epochs' interval " +
                                    std::to_string(s.grid.tau0) + " s");
         out.tau0 = s.grid.tau0;
         out.from_solution = true;
         out.series = {{"E", s.e}, {"N", s.n}, {"U", s.u}};
+        if (r.window.given()) out.window = solution_window(window, *file, kept, s);
+        out.notes = convergence_notes(out.series, out.tau0, window.skip);
         return out;
     }
     const std::vector<int> columns = r.columns.empty() ? std::vector<int>{1} : r.columns;
-    const io::TextSeries data = io::parse_text_series(text, r.input, columns);
+    const io::TextSeries data = io::parse_text_series(text, r.input, columns, r.text_format);
     out.tau0 = r.tau0;
     for (std::size_t j = 0; j < columns.size(); ++j) out.series.push_back({std::to_string(columns[j]), data.values[j]});
+    if (r.window.given()) out.window = window_text_series(r, out.series);
     return out;
 }
 

@@ -9,11 +9,17 @@
 #include <cstring>
 #include <memory>
 
+#include <unistd.h>
+
 namespace allan::io {
 
-std::string read_file_text(const std::string& path) {
+std::string read_file_text(const std::string& path_or_dash) {
+    const bool standard_input = path_or_dash == "-";
+    const std::string path = standard_input ? "standard input" : path_or_dash;
     errno = 0;
-    std::unique_ptr<gzFile_s, int (*)(gzFile)> file(gzopen(path.c_str(), "rb"), gzclose);
+    // zlib reads plain bytes through unchanged, so standard input may be gzip'd too; gzclose closes the dup.
+    gzFile opened = standard_input ? gzdopen(dup(STDIN_FILENO), "rb") : gzopen(path.c_str(), "rb");
+    std::unique_ptr<gzFile_s, int (*)(gzFile)> file(opened, gzclose);
     if (!file) throw parse_error(path, 0, 0, std::string("cannot open: ") + (errno ? std::strerror(errno) : "gzopen failed"));
     std::string text;
     char buffer[1 << 16];

@@ -5,6 +5,7 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <optional>
 #include <string>
@@ -34,12 +35,53 @@ std::array<double, 3> parse_triple(const std::string& text, const char* what) {
 
 }  // namespace
 
+// A reference more than 100 km below the ellipsoid is a typing error (0,0,0 ECEF is the Earth's centre).
+constexpr double kLowestReference = -100e3;  // [m] ellipsoidal height
+
 ReferenceChoice ReferenceChoice::parse(const std::string& text, bool ecef) {
     if (!ecef && text == "mean") return mean();
     const std::array<double, 3> v = parse_triple(text, ecef ? "-ecef" : "");
-    if (ecef) return at(Ecef{v[0], v[1], v[2]});
-    if (std::abs(v[0]) > 90) throw invalid_argument("--ref '" + text + "': latitude " + std::to_string(v[0]) + " is beyond ±90°");
-    return at(Geodetic{v[0], v[1], v[2]});
+    if (!ecef && std::abs(v[0]) > 90) throw invalid_argument("--ref '" + text + "': latitude " + std::to_string(v[0]) + " is beyond ±90°");
+    const double h = ecef ? to_geodetic(Ecef{v[0], v[1], v[2]}).h : v[2];
+    if (!(h >= kLowestReference))
+        throw invalid_argument(std::string("--ref") + (ecef ? "-ecef" : "") + " '" + text + "': the point is " +
+                               std::to_string(static_cast<long long>(std::llround(-h))) +
+                               " m below the WGS84 ellipsoid, more than 100 km below the Earth's surface");
+    return ecef ? at(Ecef{v[0], v[1], v[2]}) : at(Geodetic{v[0], v[1], v[2]});
+}
+
+namespace {
+
+// Seconds as a user writes them: 600, 0.5, 1e+06 (no trailing zeros).
+std::string seconds_text(double s) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.10g", s);
+    return text;
+}
+
+}  // namespace
+
+void TimeWindow::validate() const {
+    if (!(std::isfinite(skip) && skip >= 0)) throw invalid_argument("--skip " + seconds_text(skip) + ": must be a finite number of seconds >= 0");
+    if (!(duration > 0)) throw invalid_argument("--duration " + seconds_text(duration) + ": must be a number of seconds > 0");
+}
+
+SolutionFile apply_window(const SolutionFile& file, const TimeWindow& window) {
+    window.validate();
+    if (window.whole() || file.epochs.empty()) return file;
+    constexpr double tolerance = 1e-6;  // [s] the resolution at which make_uniform_grid reads intervals
+    const double first = file.epochs.front().time;
+    SolutionFile out = file;
+    out.epochs.clear();
+    for (const SolutionEpoch& e : file.epochs)
+        if (window.contains(e.time - first, tolerance)) out.epochs.push_back(e);
+    if (out.epochs.size() < 2)
+        throw invalid_argument(file.path + ": --skip " + seconds_text(window.skip) + " s" +
+                               (std::isinf(window.duration) ? "" : " --duration " + seconds_text(window.duration) + " s") +
+                               " leaves " + std::to_string(out.epochs.size()) + " of " + std::to_string(file.epochs.size()) +
+                               " epochs (the file spans " + seconds_text(file.epochs.back().time - first) +
+                               " s): at least 2 are needed");
+    return out;
 }
 
 UniformGrid make_uniform_grid(const SolutionFile& file, double tolerance) {
@@ -183,6 +225,59 @@ AxisStatistics axis_statistics(const Eigen::VectorXd& v) {
 }
 
 }  // namespace
+
+namespace {
+
+// Mean and sample sd of the valid values of v[begin, end); count < 2 leaves sd NaN.
+struct Spread {
+    std::int64_t count = 0;
+    double mean = kNaN, sd = kNaN;
+};
+
+Spread spread(const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Index begin, Eigen::Index end) {
+    Spread s;
+    double sum = 0;
+    for (Eigen::Index i = begin; i < end; ++i)
+        if (!std::isnan(v(i))) sum += v(i), ++s.count;
+    if (s.count == 0) return s;
+    s.mean = sum / static_cast<double>(s.count);
+    double ss = 0;
+    for (Eigen::Index i = begin; i < end; ++i)
+        if (!std::isnan(v(i))) ss += (v(i) - s.mean) * (v(i) - s.mean);
+    if (s.count > 1) s.sd = std::sqrt(ss / static_cast<double>(s.count - 1));
+    return s;
+}
+
+// The rms of the valid values of v[begin, end) about `centre`; NaN when there is none.
+double rms_about(const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Index begin, Eigen::Index end, double centre) {
+    double ss = 0;
+    std::int64_t count = 0;
+    for (Eigen::Index i = begin; i < end; ++i)
+        if (!std::isnan(v(i))) ss += (v(i) - centre) * (v(i) - centre), ++count;
+    return count ? std::sqrt(ss / static_cast<double>(count)) : kNaN;
+}
+
+}  // namespace
+
+Convergence detect_convergence(const Eigen::Ref<const Eigen::VectorXd>& v, double tau0) {
+    constexpr double kFirst = 0.1, kRatio = 3, kBlock = 0.01;  // the rule of gnss_errors.hpp
+    constexpr std::int64_t kMinValid = 10;
+    Convergence c;
+    const Eigen::Index n = v.size(), head = static_cast<Eigen::Index>(std::floor(kFirst * static_cast<double>(n)));
+    const Spread first = spread(v, 0, head), rest = spread(v, head, n);
+    if (first.count < kMinValid || rest.count < kMinValid || !(rest.sd > 0)) return c;
+    c.ratio = first.sd / rest.sd;
+    if (!(c.ratio > kRatio)) return c;
+    c.found = true;
+    const Eigen::Index block = std::max<Eigen::Index>(1, static_cast<Eigen::Index>(std::llround(kBlock * static_cast<double>(n))));
+    Eigen::Index settled = -1;
+    for (Eigen::Index b = 0; b + block <= n / 2; b += block)
+        if (rms_about(v, b, b + block, rest.mean) > kRatio * rest.sd) settled = b + block;
+    // Some block of the first 10 % stands out (their mean square about any centre exceeds 9 sd²); should
+    // rounding of the block length leave none, the first 10 % it is.
+    c.settled = static_cast<double>(settled < 0 ? head : settled) * tau0;
+    return c;
+}
 
 ErrorStatistics error_statistics(const ErrorSeries& errors) {
     ErrorStatistics s;

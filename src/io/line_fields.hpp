@@ -17,17 +17,19 @@ inline bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c ==
 inline bool is_digit(char c) { return c >= '0' && c <= '9'; }
 
 /// The lines of a text, in order, each without its '\n' (a '\r' before it is kept), numbered from 1.
+/// With `cr_ends_line`, a lone '\r' (old Mac files) ends a line too, and "\r\n" is one line end.
 class TextLines {
 public:
-    explicit TextLines(std::string_view text) : text_(text) {}
+    explicit TextLines(std::string_view text, bool cr_ends_line = false) : text_(text), cr_ends_line_(cr_ends_line) {}
 
     /// The next line into `line`; false after the last one.
     bool next(std::string_view& line) {
         if (pos_ >= text_.size()) return false;
-        std::size_t eol = text_.find('\n', pos_);
+        std::size_t eol = cr_ends_line_ ? text_.find_first_of("\r\n", pos_) : text_.find('\n', pos_);
         if (eol == std::string_view::npos) eol = text_.size();
         line = text_.substr(pos_, eol - pos_);
         pos_ = eol + 1;
+        if (cr_ends_line_ && eol + 1 < text_.size() && text_[eol] == '\r' && text_[eol + 1] == '\n') ++pos_;
         ++number_;
         return true;
     }
@@ -36,9 +38,28 @@ public:
 
 private:
     std::string_view text_;
+    bool cr_ends_line_ = false;
     std::size_t pos_ = 0;
     std::int64_t number_ = 0;
 };
+
+/// A token for an error message, quoted: at most 60 characters of it, each byte outside printable ASCII
+/// as \xNN; a longer token is cut and its length in bytes given (a 1 MB token must not flood a terminal).
+inline std::string quoted(std::string_view token) {
+    constexpr std::size_t shown = 60;
+    static const char hex[] = "0123456789ABCDEF";
+    std::string body;
+    std::size_t i = 0;
+    for (; i < token.size(); ++i) {
+        const auto c = static_cast<unsigned char>(token[i]);
+        const bool printable = c >= 0x20 && c < 0x7f;
+        if (body.size() + (printable ? 1 : 4) > shown) break;
+        if (printable) body += token[i];
+        else body += {'\\', 'x', hex[c >> 4], hex[c & 15]};
+    }
+    if (i < token.size()) return "'" + body + "'... (" + std::to_string(token.size()) + " bytes)";
+    return "'" + body + "'";
+}
 
 struct Field {
     std::string_view text;
@@ -76,7 +97,7 @@ public:
         double v = 0;
         const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v, format);
         if (ec != std::errc() || end != t.data() + t.size() || !std::isfinite(v))
-            fail(f.column, std::string("bad ") + what + ": '" + std::string(f.text) + "'");
+            fail(f.column, std::string("bad ") + what + ": " + quoted(f.text));
         return v;
     }
 

@@ -7,8 +7,9 @@
 
 namespace allan::io {
 
-/// The bytes of a file; gzip'd files are inflated, others passed through. Throws parse_error(path) when
-/// the file cannot be opened or read.
+/// The bytes of a file; gzip'd files are inflated, others passed through. The path `-` reads standard
+/// input (gzip'd or not; named "standard input" in errors). Throws parse_error(path) when the file cannot
+/// be opened or read.
 std::string read_file_text(const std::string& path);
 
 }  // namespace allan::io

@@ -9,7 +9,9 @@
 
 #include <Eigen/Core>
 
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -27,9 +29,32 @@ struct ReferenceChoice {
     static ReferenceChoice at(const Geodetic& p) { return {Kind::geodetic, p, {}}; }
     static ReferenceChoice at(const Ecef& p) { return {Kind::ecef, {}, p}; }
     /// The command's --ref text: "mean" or "lat,lon,h" [deg, deg, m]; with ecef, "x,y,z" [m].
-    /// Throws invalid_argument naming the offending field.
+    /// Throws invalid_argument naming the offending field, or for a point more than 100 km below the
+    /// WGS84 ellipsoid (ellipsoidal height < −100 km; e.g. ECEF 0,0,0).
     static ReferenceChoice parse(const std::string& text, bool ecef = false);
 };
+
+/// The part of the data to analyse (`--skip S`, `--duration S`): what lies from `skip` to `skip + duration`
+/// seconds after the first epoch (or sample), start included, end excluded.
+struct TimeWindow {
+    double skip = 0;                                             ///< [s] from the first epoch to the window
+    double duration = std::numeric_limits<double>::infinity();  ///< [s] the window's length; ∞: to the end
+
+    /// Whether the window is the whole series (nothing to cut).
+    bool whole() const { return skip == 0 && std::isinf(duration); }
+    /// Throws invalid_argument naming --skip or --duration unless skip is finite and ≥ 0 and duration is
+    /// > 0 (finite, or ∞ for the default).
+    void validate() const;
+    /// Whether a time `t` [s] after the first epoch lies in the window, to within `tolerance` [s].
+    bool contains(double t, double tolerance) const {
+        return t >= skip - tolerance && (std::isinf(duration) || t < skip + duration - tolerance);
+    }
+};
+
+/// The epochs of `file` that `window` keeps (times counted from its first epoch, to within 1 µs; quality
+/// not yet filtered), in a copy of the file: apply it before gnss_errors, so that the grid and the mean
+/// reference are the window's. Throws invalid_argument with the numbers when fewer than two epochs are left.
+SolutionFile apply_window(const SolutionFile& file, const TimeWindow& window);
 
 /// Epoch times on a uniform grid: slot k at t0 + k·τ0.
 struct UniformGrid {
@@ -73,5 +98,18 @@ struct ErrorStatistics {
 };
 
 ErrorStatistics error_statistics(const ErrorSeries& errors);
+
+/// A convergence period at the start of an axis (an RTK or PPP filter settling), by a simple rule: the
+/// first 10 % of the slots have a sample sd more than 3× that of the other 90 % (each part needs 10 valid
+/// samples). Where the running spread settles is then the end of the last block of 1 % of the slots,
+/// within the first half, whose rms about the mean of the other 90 % still exceeds 3× their sd.
+struct Convergence {
+    bool found = false;
+    double ratio = 0;    ///< sd of the first 10 % over sd of the rest
+    double settled = 0;  ///< [s] from the first slot: where the spread settles (a --skip to suggest)
+};
+
+/// The rule above on one axis `values` [any unit] (NaN in gaps) at the interval `tau0` [s].
+Convergence detect_convergence(const Eigen::Ref<const Eigen::VectorXd>& values, double tau0);
 
 }  // namespace allan::io

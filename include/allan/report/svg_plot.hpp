@@ -64,7 +64,8 @@ const std::string& palette_colour(std::size_t i);
 /// drawable point in the whole chart. A series with no drawable point or bar is left out (and its label).
 std::string to_svg(const LogLogPlot& plot);
 
-/// Writes to_svg(plot) to `path`. Throws what to_svg throws (before touching the file), and
+/// Writes to_svg(plot) to `path`, through a temporary file in its folder renamed over it once complete (a
+/// failure leaves the old file). Throws what to_svg throws (before touching the file), and
 /// allan::invalid_argument("PATH: cannot open for writing: REASON") or ("PATH: cannot write: REASON").
 void write_svg(const LogLogPlot& plot, const std::string& path);
 

@@ -1,0 +1,116 @@
+#pragma once
+/// @file
+/// The resolution of a series: whether its values are quantised (rounded to multiples of a step, as an
+/// RTK receiver's NMEA heights are to 0.1 m), and the step. A model fitted to such a series is partly a
+/// model of the rounding, which adds a variance of q²/12 (Widrow & Kollár 2008, ch. 4, for a step q
+/// finer than the signal's spread); the commands report the step and let the automatic fit try `quant`.
+///
+/// The rule (detect_resolution), on the finite values only:
+/// 1. *Levels.* The sorted values, with neighbours closer than 1e-4·sd merged into one level (so that the
+///    float jitter of a geodetic transform, ~1e-9 m on a 0.1 m step, does not split a level).
+/// 2. *Few levels.* Two levels over ten samples or more are a quantised series, whatever its values:
+///    nothing continuous repeats two values only.
+/// 3. *A lattice.* With three levels or more, every gap between neighbouring levels must be a whole
+///    multiple k·q (within 0.5 % of q) of one step q, read as the span of the levels over Σk with k from
+///    the smallest gap. For a continuous series the ratio of a gap to the smallest one has an evenly
+///    spread fraction, so each gap passes by chance with probability 0.01 and D levels with about
+///    0.01^(D−2): never for noise (D ≈ N), nor for a series whose long static stretch repeats one value
+///    (the rest are continuous) or that holds each value for many samples (each level continuous).
+/// 4. *A step that matters.* The step must be at least 0.05 sd: the data's 10-digit printout is a
+///    lattice too, but its q²/12 is nothing against the variance. The rule thus never judges a lattice
+///    whose tolerance (0.5 % of q) the merging (1e-4 sd) could fill.
+/// Scale invariant: multiplying the series by any k multiplies the step by |k| and changes nothing else.
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace allan {
+
+/// What detect_resolution found.
+struct Resolution {
+    double quantum = 0;         ///< the step, in the data's unit; 0 when the series is not quantised
+    std::int64_t levels = 0;    ///< distinct values (float jitter merged)
+    std::int64_t samples = 0;   ///< finite values examined
+    bool detected() const { return quantum > 0; }
+};
+
+namespace detail::resolution {
+
+constexpr double merge_fraction = 1e-4;        ///< of the sd: closer values are one level
+constexpr double lattice_tolerance = 5e-3;     ///< of the step: how near a whole multiple a gap must be
+constexpr double significant_fraction = 0.05;  ///< of the sd: the smallest step reported
+constexpr std::int64_t min_samples = 10;       ///< fewer finite values say nothing
+
+/// The sample standard deviation of `v` (two passes: no cancellation under a large offset).
+inline double standard_deviation(const std::vector<double>& v) {
+    double mean = 0;
+    for (double x : v) mean += x;
+    mean /= static_cast<double>(v.size());
+    double ss = 0;
+    for (double x : v) ss += (x - mean) * (x - mean);
+    return std::sqrt(ss / static_cast<double>(v.size() - 1));
+}
+
+/// The first value of each level of the sorted values `v`, neighbours within `merge` joined.
+inline std::vector<double> levels(const std::vector<double>& v, double merge) {
+    std::vector<double> out{v.front()};
+    for (std::size_t i = 1; i < v.size(); ++i)
+        if (v[i] - v[i - 1] > merge) out.push_back(v[i]);
+    return out;
+}
+
+/// The step q of which every gap between the levels is a whole multiple (rule 3), or 0 when none is;
+/// `jitter` is the float error a level may carry.
+inline double lattice_step(const std::vector<double>& level, double jitter) {
+    double smallest = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 1; i < level.size(); ++i) smallest = std::min(smallest, level[i] - level[i - 1]);
+    double multiples = 0;
+    for (std::size_t i = 1; i < level.size(); ++i) multiples += std::round((level[i] - level[i - 1]) / smallest);
+    const double q = (level.back() - level.front()) / multiples;
+    const double tolerance = lattice_tolerance * q + 2 * jitter;
+    for (std::size_t i = 1; i < level.size(); ++i) {
+        const double gap = level[i] - level[i - 1];
+        if (std::abs(gap - std::round(gap / q) * q) > tolerance) return 0;
+    }
+    return q;
+}
+
+}  // namespace detail::resolution
+
+/// The quantum of a series (the rule in this file's comment); NaN values are ignored.
+/// @param x  the samples, in any unit u. @return the step in u, or quantum 0 when there is none.
+template <class Derived>
+Resolution detect_resolution(const Eigen::DenseBase<Derived>& x) {
+    namespace dr = detail::resolution;
+    using Scalar = typename Derived::Scalar;
+    Resolution r;
+    std::vector<double> v;
+    v.reserve(static_cast<std::size_t>(x.size()));
+    double largest = 0;
+    for (Eigen::Index i = 0; i < x.size(); ++i) {
+        const auto value = static_cast<double>(x.derived().coeff(i));
+        if (!std::isfinite(value)) continue;
+        v.push_back(value);
+        largest = std::max(largest, std::abs(value));
+    }
+    r.samples = static_cast<std::int64_t>(v.size());
+    if (r.samples < dr::min_samples) return r;
+    const double sd = dr::standard_deviation(v);
+    if (!(sd > 0) || !std::isfinite(sd)) return r;  // constant (or overflowing): no step to speak of
+    std::sort(v.begin(), v.end());
+    // A value's own rounding: a few ulps of the largest magnitude, in the data's scalar type.
+    const double jitter = 16 * static_cast<double>(std::numeric_limits<Scalar>::epsilon()) * largest;
+    const std::vector<double> level = dr::levels(v, std::max(dr::merge_fraction * sd, jitter));
+    r.levels = static_cast<std::int64_t>(level.size());
+    if (level.size() < 2) return r;
+    const double q = level.size() == 2 ? level[1] - level[0] : dr::lattice_step(level, jitter);
+    if (q >= dr::significant_fraction * sd && q > 4 * jitter) r.quantum = q;
+    return r;
+}
+
+}  // namespace allan

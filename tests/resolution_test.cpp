@@ -1,0 +1,163 @@
+// resolution.hpp: no step found in continuous noise of any scale (white, Gauss–Markov, random walk, with
+// long static stretches or sample-and-hold), and the rounding step found within 1 % in the same noise
+// rounded to 0.1, 0.5, 1 and 2 sd, under an ECEF-sized offset, in few-level RTK heights, in float; and
+// the step, given to fit_auto (FitOptions::quantum), makes it try quantization where the curve alone would not.
+
+#include "support/matchers.hpp"
+#include "support/random.hpp"
+
+#include <allan/fit.hpp>
+#include <allan/model_spec.hpp>
+#include <allan/variance.hpp>
+#include <allan/resolution.hpp>
+#include <allan/simulate.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <algorithm>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace {
+
+using allan::detect_resolution;
+using allan::test::gaussian_white;
+
+// x rounded to the nearest multiple of `step`, as a receiver prints it.
+Eigen::VectorXd rounded(const Eigen::VectorXd& x, double step) {
+    return x.unaryExpr([step](double v) { return std::round(v / step) * step; });
+}
+
+Eigen::VectorXd simulated(const std::string& spec, std::int64_t n, std::uint64_t seed) {
+    return allan::simulate(allan::parse_model(spec), 1.0, n, seed);
+}
+
+constexpr int kSeeds = 40;
+
+TEST(Resolution, NoneInContinuousNoiseOfAnyScale) {
+    for (const double scale : {1e-100, 1e-6, 1.0, 1e6, 1e100})
+        for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
+            SCOPED_TRACE("scale " + std::to_string(scale) + ", seed " + std::to_string(seed));
+            const Eigen::VectorXd white = scale * gaussian_white(4096, seed);
+            const Eigen::VectorXd gm = scale * simulated("gm(tc=200, sigma=1)", 4096, seed);
+            const Eigen::VectorXd rw = scale * simulated("white(N=1) + rw(K=0.1)", 4096, seed);
+            EXPECT_FALSE(detect_resolution(white).detected()) << detect_resolution(white).quantum;
+            EXPECT_FALSE(detect_resolution(gm).detected()) << detect_resolution(gm).quantum;
+            EXPECT_FALSE(detect_resolution(rw).detected()) << detect_resolution(rw).quantum;
+        }
+}
+
+TEST(Resolution, NoneInShortNoise) {
+    // Ten continuous values: the smallest gap can be a tenth of the sd, the lattice still refuses them.
+    for (std::uint64_t seed = 1; seed <= 200; ++seed) EXPECT_FALSE(detect_resolution(gaussian_white(10, seed)).detected()) << seed;
+}
+
+TEST(Resolution, NoneWhereALongStaticStretchRepeatsOneValue) {
+    // A receiver holding its position for half the run: thousands of repeats of one value, the rest continuous.
+    for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
+        Eigen::VectorXd x = simulated("gm(tc=50, sigma=0.02)", 6000, seed);
+        x.segment(1000, 3000).setConstant(x(999));
+        EXPECT_FALSE(detect_resolution(x).detected()) << seed << ": " << detect_resolution(x).quantum;
+    }
+}
+
+TEST(Resolution, NoneWhereEachValueIsHeldForManySamples) {
+    // Sample-and-hold: a 1 Hz solution logged at 50 Hz, each value repeated 50 times.
+    for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
+        const Eigen::VectorXd slow = gaussian_white(200, seed, 0.3);
+        Eigen::VectorXd x(200 * 50);
+        for (Eigen::Index i = 0; i < x.size(); ++i) x(i) = slow(i / 50);
+        EXPECT_FALSE(detect_resolution(x).detected()) << seed;
+    }
+}
+
+TEST(Resolution, NoneForAConstantOrTooShortSeries) {
+    EXPECT_FALSE(detect_resolution(Eigen::VectorXd::Constant(1000, 0.1)).detected());
+    const Eigen::VectorXd nine = rounded(gaussian_white(9, 3), 1.0);
+    EXPECT_FALSE(detect_resolution(nine).detected());
+    EXPECT_EQ(detect_resolution(nine).samples, 9);
+}
+
+TEST(Resolution, RoundedNoiseGivesItsStep) {
+    for (const double step : {0.1, 0.5, 1.0, 2.0})
+        for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
+            SCOPED_TRACE("step " + std::to_string(step) + " sd, seed " + std::to_string(seed));
+            const allan::Resolution white = detect_resolution(rounded(gaussian_white(4096, seed, 0.7), step * 0.7));
+            ASSERT_TRUE(white.detected());
+            EXPECT_REL_NEAR(white.quantum, step * 0.7, 0.01);
+            const allan::Resolution gm = detect_resolution(rounded(simulated("gm(tc=30, sigma=1)", 4096, seed), step));
+            ASSERT_TRUE(gm.detected());
+            EXPECT_REL_NEAR(gm.quantum, step, 0.01);
+        }
+}
+
+TEST(Resolution, RoundedNoiseUnderAnEcefOffset) {
+    // An ECEF coordinate: 6.4e6 m plus noise printed to its step; the step still within 1 %.
+    for (const double sd : {1.0, 0.01})
+        for (const double step : {0.1, 0.5, 1.0, 2.0})
+            for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+                SCOPED_TRACE("sd " + std::to_string(sd) + ", step " + std::to_string(step) + " sd, seed " + std::to_string(seed));
+                const Eigen::VectorXd x = (6.4e6 + rounded(gaussian_white(4096, seed, sd), step * sd).array()).matrix();
+                const allan::Resolution r = detect_resolution(x);
+                ASSERT_TRUE(r.detected());
+                EXPECT_REL_NEAR(r.quantum, step * sd, 0.01);
+                EXPECT_FALSE(detect_resolution((6.4e6 + gaussian_white(4096, seed, sd).array()).matrix()).detected());
+            }
+}
+
+TEST(Resolution, FewLevelsOfAnRtkHeight) {
+    // issue 14: 1110 of 1121 epochs at one height, the others 0.1 m above or below (sd ≈ 0.01 m, step 10 sd).
+    Eigen::VectorXd h = Eigen::VectorXd::Constant(1121, 0.0);
+    for (int i = 0; i < 11; ++i) h(100 * i + 7) = i % 3 == 0 ? -0.1 : 0.1;
+    const allan::Resolution r = detect_resolution(h);
+    ASSERT_TRUE(r.detected());
+    EXPECT_EQ(r.levels, 3);
+    EXPECT_REL_NEAR(r.quantum, 0.1, 1e-9);
+    // Two levels only: a step however few samples sit on the second.
+    for (int i = 0; i < 11; ++i) h(100 * i + 7) = 0.1;
+    EXPECT_REL_NEAR(detect_resolution(h).quantum, 0.1, 1e-9);
+}
+
+TEST(Resolution, ScalesWithTheDataAndIgnoresGaps) {
+    Eigen::VectorXd x = rounded(gaussian_white(2000, 11), 0.5);
+    for (Eigen::Index i = 0; i < x.size(); i += 37) x(i) = std::nan("");
+    const allan::Resolution one = detect_resolution(x);
+    ASSERT_TRUE(one.detected());
+    EXPECT_LT(one.samples, 2000);
+    for (const double k : {1e-100, -3.0, 1e100}) {
+        const allan::Resolution r = detect_resolution(k * x);
+        EXPECT_EQ(r.levels, one.levels);
+        EXPECT_REL_NEAR(r.quantum, std::abs(k) * one.quantum, 1e-12);
+    }
+}
+
+TEST(Resolution, FloatSeries) {
+    const Eigen::VectorXf x = rounded(gaussian_white(4096, 5, 0.02), 0.01).cast<float>();
+    ASSERT_TRUE(detect_resolution(x).detected());
+    EXPECT_REL_NEAR(detect_resolution(x).quantum, 0.01, 0.01);
+    EXPECT_FALSE(detect_resolution(gaussian_white(4096, 5, 0.02).cast<float>()).detected());
+}
+
+// Whether fit_auto tried a structure with quantization (FitResult::selection lists every one it tried).
+bool tried_quant(const allan::FitResult& r) {
+    return std::any_of(r.selection.begin(), r.selection.end(), [](const std::string& s) { return s.find("quant(") != std::string::npos; });
+}
+
+TEST(Resolution, AQuantisedSeriesMakesTheAutomaticFitTryQuantization) {
+    // White plus random walk rounded to about its white sd: the curve falls at -1/2 only, so the gate alone
+    // never admits quant (slope -1); the detected step does.
+    const Eigen::VectorXd x = rounded(simulated("white(N=1) + rw(K=0.003)", 20000, 8), 1.0);
+    const allan::Resolution r = detect_resolution(x);
+    ASSERT_TRUE(r.detected());
+    EXPECT_REL_NEAR(r.quantum, 1.0, 0.01);
+    const allan::Curve curve = allan::overlapping_avar(x, 1.0, allan::TauGrid::per_decade(10));
+    allan::FitOptions options;
+    options.tau0 = 1.0;
+    EXPECT_FALSE(tried_quant(allan::fit_auto(curve, options)));
+    options.quantum = r.quantum;
+    EXPECT_TRUE(tried_quant(allan::fit_auto(curve, options)));
+}
+
+}  // namespace
