@@ -3,6 +3,7 @@
 
 #include "support/command.hpp"
 #include "support/matchers.hpp"
+#include "support/nmea_sentence.hpp"
 #include "support/reference.hpp"
 #include "support/scratch.hpp"
 #include "support/ubx_frame.hpp"
@@ -577,15 +578,6 @@ TEST(CliErrors, BadInputsNameTheFileAndLine) {
     expect_one_line_failure("errors --input " + gnss("rtklib_demo1_out.pos") + " --format gpx", "gpx");
 }
 
-// "$" + body + "*hh" + CRLF.
-std::string nmea_sentence(const std::string& body) {
-    unsigned sum = 0;
-    for (char c : body) sum ^= static_cast<unsigned char>(c);
-    char hex[4];
-    std::snprintf(hex, sizeof hex, "%02X", sum);
-    return "$" + body + "*" + hex + "\r\n";
-}
-
 TEST(CliErrors, ReceiverLogsSayWhatWasSkippedAndNoted) {
     // A u-blox log: NAV-TIMEGPS + NAV-PVT each second, with NMEA between the frames; read as UBX, with the
     // skip counts and the note in the header and in the JSON.
@@ -595,7 +587,7 @@ TEST(CliErrors, ReceiverLogsSayWhatWasSkippedAndNoted) {
         ubx += ubx_frame(0x01, 0x20, UbxPayload(16).u4(0, itow).i2(8, 2200).u1(11, 0x07).bytes()) +
                ubx_frame(0x01, 0x07, UbxPayload(92).u4(0, itow).u1(20, 3).u1(21, 0x81).i4(24, 1400863187).i4(28, 361036337)
                                          .i4(32, 69750 + static_cast<std::int32_t>(k)).bytes()) +
-               nmea_sentence("GNGGA,000000.00,3606.2180,N,14005.1791,E,4,12,0.8,32.0,M,38.0,M,,") + nmea_sentence("GNGSA,A,3");
+               nmea_line("GNGGA,000000.00,3606.2180,N,14005.1791,E,4,12,0.8,32.0,M,38.0,M,,") + nmea_line("GNGSA,A,3");
     }
     const std::string path = scratch_path("receiver.ubx");
     std::ofstream(path, std::ios::binary) << ubx;
@@ -613,7 +605,7 @@ TEST(CliErrors, ReceiverLogsSayWhatWasSkippedAndNoted) {
     // The command's --date dates a GGA-only log.
     std::string gga;
     for (int k = 0; k < 3; ++k)
-        gga += nmea_sentence("GPGGA,12000" + std::to_string(k) + ".00,3606.2180,N,14005.1791,E,1,08,1.0,30.0,M,,M,,");
+        gga += nmea_line("GPGGA,12000" + std::to_string(k) + ".00,3606.2180,N,14005.1791,E,1,08,1.0,30.0,M,,M,,");
     const std::string log = scratch_path("gga_only.nmea");
     std::ofstream(log, std::ios::binary) << "# no RMC, no ZDA\n" + gga;
     expect_one_line_failure("errors --input '" + log + "'", "--date");

@@ -98,33 +98,29 @@ TEST(TolerantGaps, EveryStatisticMatchesItsDefinitionWithClusterMeansOfValidSamp
     }
 }
 
-TEST(TolerantGaps, AFractionOfOneIsTheStrictRule) {
-    Eigen::VectorXd y = with_periodic_gaps(allan::test::gaussian_white(5000, 3), 700, 2, 100);
+// Every statistic of y under the strict rule and under `tolerant`: the same points, bit for bit.
+void expect_strict_and_tolerant_identical(const Eigen::VectorXd& y, const GapOptions& tolerant) {
     for (Statistic stat : allan::all_statistics) {
         SCOPED_TRACE(allan::to_string(stat));
         const Curve strict = allan::statistic_curve(stat, y, 1.0, TauGrid::octave(), DataKind::rate);
-        const Curve one = allan::statistic_curve(stat, y, 1.0, TauGrid::octave(), DataKind::rate, {}, GapOptions::tolerant(1.0));
-        ASSERT_EQ(strict.size(), one.size());
+        const Curve other = allan::statistic_curve(stat, y, 1.0, TauGrid::octave(), DataKind::rate, {}, tolerant);
+        ASSERT_EQ(strict.size(), other.size());
         for (std::size_t i = 0; i < strict.size(); ++i) {
-            EXPECT_EQ(strict[i].n, one[i].n);
-            EXPECT_EQ(strict[i].avar, one[i].avar);
-            EXPECT_EQ(strict[i].edf, one[i].edf);
+            EXPECT_EQ(strict[i].n, other[i].n);
+            EXPECT_EQ(strict[i].avar, other[i].avar);
+            EXPECT_EQ(strict[i].edf, other[i].edf);
+            EXPECT_EQ(strict[i].alpha, other[i].alpha);
         }
     }
 }
 
+TEST(TolerantGaps, AFractionOfOneIsTheStrictRule) {
+    expect_strict_and_tolerant_identical(with_periodic_gaps(allan::test::gaussian_white(5000, 3), 700, 2, 100),
+                                         GapOptions::tolerant(1.0));
+}
+
 TEST(TolerantGaps, WithoutGapsNothingChanges) {
-    const Eigen::VectorXd y = allan::test::gaussian_white(4000, 5);
-    for (Statistic stat : allan::all_statistics) {
-        const Curve strict = allan::statistic_curve(stat, y, 1.0, TauGrid::octave(), DataKind::rate);
-        const Curve tolerant = allan::statistic_curve(stat, y, 1.0, TauGrid::octave(), DataKind::rate, {}, GapOptions::tolerant());
-        ASSERT_EQ(strict.size(), tolerant.size());
-        for (std::size_t i = 0; i < strict.size(); ++i) {
-            EXPECT_EQ(strict[i].avar, tolerant[i].avar);
-            EXPECT_EQ(strict[i].edf, tolerant[i].edf);
-            EXPECT_EQ(strict[i].alpha, tolerant[i].alpha);
-        }
-    }
+    expect_strict_and_tolerant_identical(allan::test::gaussian_white(4000, 5), GapOptions::tolerant());
 }
 
 TEST(TolerantGaps, TheEdfCountsTheValidSamplesInTheTermsUsed) {

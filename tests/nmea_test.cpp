@@ -4,6 +4,7 @@
 #include <allan/error.hpp>
 #include <allan/io/nmea.hpp>
 
+#include "support/nmea_sentence.hpp"
 #include "support/reference.hpp"
 #include "support/ubx_frame.hpp"
 
@@ -16,6 +17,8 @@
 #include <string>
 
 namespace {
+
+using allan::test::nmea_sentence;
 
 using allan::parse_error;
 using allan::io::parse_nmea;
@@ -33,15 +36,6 @@ std::string gunzip(const std::string& path) {
     while (f != nullptr && (got = gzread(f, buffer, sizeof buffer)) > 0) text.append(buffer, static_cast<std::size_t>(got));
     if (f != nullptr) gzclose(f);
     return text;
-}
-
-// "$" + body + "*hh" with the NMEA checksum (XOR of the body's bytes).
-std::string sentence(const std::string& body) {
-    unsigned sum = 0;
-    for (char c : body) sum ^= static_cast<unsigned char>(c);
-    char hex[4];
-    std::snprintf(hex, sizeof hex, "%02X", sum);
-    return "$" + body + "*" + hex;
 }
 
 std::map<int, int> quality_counts(const SolutionFile& f) {
@@ -63,8 +57,8 @@ void expect_error(const std::string& text, std::int64_t line, std::int64_t colum
     }
 }
 
-const std::string kRmc = sentence("GPRMC,160002.00,A,3606.2180069,N,14005.1791604,E,0.00,0.00,270819,0.0,E,D");
-const std::string kGga = sentence("GPGGA,160002.00,3606.2180069,N,14005.1791604,E,5,11,1.1,32.072,M,38.037,M,0.0,");
+const std::string kRmc = nmea_sentence("GPRMC,160002.00,A,3606.2180069,N,14005.1791604,E,0.00,0.00,270819,0.0,E,D");
+const std::string kGga = nmea_sentence("GPGGA,160002.00,3606.2180069,N,14005.1791604,E,5,11,1.1,32.072,M,38.037,M,0.0,");
 
 TEST(Nmea, ChecksumHelperMatchesTheRealFile) {
     // The first two lines of ref_L6.nmea, as MANIFEST.md prints them.
@@ -130,14 +124,14 @@ TEST(Nmea, CorruptedSentenceIsSkippedAndCounted) {
 
 TEST(Nmea, OtherTalkersHemispheresCrlfAndIgnoredSentences) {
     const std::string text =
-        sentence("GNRMC,235959.50,A,3345.1234,S,07030.5000,W,0.0,0.0,311224,,,A") + "\r\n" +
-        sentence("GNGSA,A,3,01,02,03,,,,,,,,,,1.0,1.0,1.0") + "\r\n" +
-        sentence("GLGSV,1,1,01,65,10,100,40") + "\r\n" + sentence("PUBX,00,235959.50") + "\r\n" +
+        nmea_sentence("GNRMC,235959.50,A,3345.1234,S,07030.5000,W,0.0,0.0,311224,,,A") + "\r\n" +
+        nmea_sentence("GNGSA,A,3,01,02,03,,,,,,,,,,1.0,1.0,1.0") + "\r\n" +
+        nmea_sentence("GLGSV,1,1,01,65,10,100,40") + "\r\n" + nmea_sentence("PUBX,00,235959.50") + "\r\n" +
         "!AIVDM,1,1,,A,13aEOK?P00PD2wVMdLDRhgvL289?,0*26\r\n" +
-        sentence("GNGGA,235959.50,3345.1234,S,07030.5000,W,1,08,0.9,-12.5,M,-3.25,M,,") + "\r\n" +
-        sentence("GAGGA,000000.50,3345.1235,S,07030.5001,W,2,07,0.9,-12.4,M,-3.25,M,,") + "\r\n" +
-        sentence("BDGGA,000001.50,0000.0000,N,00000.0000,E,4,5,0.9,0.0,M,0.0,M,,") + "\r\n" +
-        sentence("GBGGA,000002.50,9000.0000,N,18000.0000,W,6,,0.9,1,M,2,M,,") + "\r\n";
+        nmea_sentence("GNGGA,235959.50,3345.1234,S,07030.5000,W,1,08,0.9,-12.5,M,-3.25,M,,") + "\r\n" +
+        nmea_sentence("GAGGA,000000.50,3345.1235,S,07030.5001,W,2,07,0.9,-12.4,M,-3.25,M,,") + "\r\n" +
+        nmea_sentence("BDGGA,000001.50,0000.0000,N,00000.0000,E,4,5,0.9,0.0,M,0.0,M,,") + "\r\n" +
+        nmea_sentence("GBGGA,000002.50,9000.0000,N,18000.0000,W,6,,0.9,1,M,2,M,,") + "\r\n";
     const SolutionFile f = parse_nmea(text, "s");
     EXPECT_EQ(f.skipped, 0);
     ASSERT_EQ(f.epochs.size(), 4u);
@@ -160,11 +154,11 @@ TEST(Nmea, OtherTalkersHemispheresCrlfAndIgnoredSentences) {
 
 TEST(Nmea, DatesBeforeTheFirstRmcAndAcrossMidnight) {
     // GGA first, then RMC (another common order), crossing midnight 1999-12-31 → 2000-01-01 (yy 99 → 1999).
-    const std::string text = sentence("GPGGA,235959,1000.0,N,01000.0,E,1,4,1,0,M,0,M,,") + "\n" +
-                             sentence("GPRMC,235959,A,1000.0,N,01000.0,E,0,0,311299,,") + "\n" +
-                             sentence("GPGGA,000000,1000.0,N,01000.0,E,1,4,1,0,M,0,M,,") + "\n" +
-                             sentence("GPRMC,000000,A,1000.0,N,01000.0,E,0,0,010100,,") + "\n" +
-                             sentence("GPGGA,000001,1000.0,N,01000.0,E,1,4,1,0,M,0,M,,") + "\n";
+    const std::string text = nmea_sentence("GPGGA,235959,1000.0,N,01000.0,E,1,4,1,0,M,0,M,,") + "\n" +
+                             nmea_sentence("GPRMC,235959,A,1000.0,N,01000.0,E,0,0,311299,,") + "\n" +
+                             nmea_sentence("GPGGA,000000,1000.0,N,01000.0,E,1,4,1,0,M,0,M,,") + "\n" +
+                             nmea_sentence("GPRMC,000000,A,1000.0,N,01000.0,E,0,0,010100,,") + "\n" +
+                             nmea_sentence("GPGGA,000001,1000.0,N,01000.0,E,1,4,1,0,M,0,M,,") + "\n";
     const SolutionFile f = parse_nmea(text, "s");
     ASSERT_EQ(f.epochs.size(), 3u);
     EXPECT_EQ(f.epochs[0].time, seconds_since_gps_epoch(1999, 12, 31, 23, 59, 59));
@@ -172,25 +166,25 @@ TEST(Nmea, DatesBeforeTheFirstRmcAndAcrossMidnight) {
     EXPECT_EQ(f.epochs[2].time, seconds_since_gps_epoch(2000, 1, 1, 0, 0, 1));
 
     // GGAs before the first RMC, with the first RMC after midnight: the earlier one is the day before.
-    const std::string late = sentence("GPGGA,235958,1000.0,N,01000.0,E,1,4,1,0,M,0,M,,") + "\n" +
-                             sentence("GPGGA,000003,1000.0,N,01000.0,E,1,4,1,0,M,0,M,,") + "\n" +
-                             sentence("GPRMC,000003,A,1000.0,N,01000.0,E,0,0,290224,,") + "\n";
+    const std::string late = nmea_sentence("GPGGA,235958,1000.0,N,01000.0,E,1,4,1,0,M,0,M,,") + "\n" +
+                             nmea_sentence("GPGGA,000003,1000.0,N,01000.0,E,1,4,1,0,M,0,M,,") + "\n" +
+                             nmea_sentence("GPRMC,000003,A,1000.0,N,01000.0,E,0,0,290224,,") + "\n";
     const SolutionFile g = parse_nmea(late, "s");
     ASSERT_EQ(g.epochs.size(), 2u);
     EXPECT_EQ(g.epochs[0].time, seconds_since_gps_epoch(2024, 2, 28, 23, 59, 58));
     EXPECT_EQ(g.epochs[1].time, seconds_since_gps_epoch(2024, 2, 29, 0, 0, 3));
 
     // A void RMC without a date gives none; the valid one that follows does.
-    const std::string voided = sentence("GPRMC,,V,,,,,,,,,") + "\n" +
-                               sentence("GPGGA,120000,1000.0,N,01000.0,E,1,4,1,0,M,0,M,,") + "\n" +
-                               sentence("GPRMC,120000,V,,,,,,,060625,,") + "\n";
+    const std::string voided = nmea_sentence("GPRMC,,V,,,,,,,,,") + "\n" +
+                               nmea_sentence("GPGGA,120000,1000.0,N,01000.0,E,1,4,1,0,M,0,M,,") + "\n" +
+                               nmea_sentence("GPRMC,120000,V,,,,,,,060625,,") + "\n";
     EXPECT_EQ(parse_nmea(voided, "s").epochs.at(0).time, seconds_since_gps_epoch(2025, 6, 6, 12, 0, 0));
 }
 
 TEST(Nmea, NoChecksumIsReadAndInvalidFixIsSkippedAndCounted) {
     const std::string text = kRmc + "\n" +
                              "$GPGGA,160003.00,3606.2180069,N,14005.1791604,E,4,11,1.1,32.0,M,38.0,M,0.0,\n" +
-                             sentence("GPGGA,160004.00,,,,,0,00,99.9,,,,,,") + "\n" + kGga + "\n";
+                             nmea_sentence("GPGGA,160004.00,,,,,0,00,99.9,,,,,,") + "\n" + kGga + "\n";
     const SolutionFile f = parse_nmea(text, "s");
     EXPECT_EQ(f.skipped, 1);
     ASSERT_EQ(f.epochs.size(), 2u);
@@ -202,43 +196,43 @@ TEST(Nmea, NoChecksumIsReadAndInvalidFixIsSkippedAndCounted) {
 TEST(Nmea, ErrorsNameLineAndColumn) {
     const std::string r = kRmc + "\n";
     // Garbled numbers, each at its field's column.
-    expect_error(r + sentence("GPGGA,160002.00,36x6.2180069,N,14005.1791604,E,5,11,1.1,32.072,M,38.037,M,0.0,"), 2, 18,
+    expect_error(r + nmea_sentence("GPGGA,160002.00,36x6.2180069,N,14005.1791604,E,5,11,1.1,32.072,M,38.037,M,0.0,"), 2, 18,
                  "bad latitude");
-    expect_error(r + sentence("GPGGA,160002.00,3606.2180069,N,14005.1791604,E,5,11,1.1,32.0.72,M,38.037,M,0.0,"), 2,
+    expect_error(r + nmea_sentence("GPGGA,160002.00,3606.2180069,N,14005.1791604,E,5,11,1.1,32.0.72,M,38.037,M,0.0,"), 2,
                  58, "bad GGA altitude: '32.0.72'");
-    expect_error(r + sentence("GPGGA,160002.00,3606.2180069,N,14005.1791604,X,5,11,1.1,32.072,M,38.037,M,0.0,"), 2, 47,
+    expect_error(r + nmea_sentence("GPGGA,160002.00,3606.2180069,N,14005.1791604,X,5,11,1.1,32.072,M,38.037,M,0.0,"), 2, 47,
                  "bad hemisphere 'X'");
-    expect_error(r + sentence("GPGGA,160002.00,3606.2180069,N,14005.1791604,E,5,11,1.1,32.072,F,38.037,M,0.0,"), 2, 65,
+    expect_error(r + nmea_sentence("GPGGA,160002.00,3606.2180069,N,14005.1791604,E,5,11,1.1,32.072,F,38.037,M,0.0,"), 2, 65,
                  "bad unit 'F'");
-    expect_error(r + sentence("GPGGA,166002.00,3606.2180069,N,14005.1791604,E,5,11,1.1,32.072,M,38.037,M,0.0,"), 2, 8,
+    expect_error(r + nmea_sentence("GPGGA,166002.00,3606.2180069,N,14005.1791604,E,5,11,1.1,32.072,M,38.037,M,0.0,"), 2, 8,
                  "UTC time out of range");
-    expect_error(r + sentence("GPGGA,1600,3606.2180069,N,14005.1791604,E,5,11,1.1,32.072,M,38.037,M,0.0,"), 2, 8,
+    expect_error(r + nmea_sentence("GPGGA,1600,3606.2180069,N,14005.1791604,E,5,11,1.1,32.072,M,38.037,M,0.0,"), 2, 8,
                  "bad UTC time");
-    expect_error(r + sentence("GPGGA,160002.00,3606.2180069,N,14005.1791604,E,Q,11,1.1,32.072,M,38.037,M,0.0,"), 2, 49,
+    expect_error(r + nmea_sentence("GPGGA,160002.00,3606.2180069,N,14005.1791604,E,Q,11,1.1,32.072,M,38.037,M,0.0,"), 2, 49,
                  "bad GGA quality");
-    expect_error(r + sentence("GPGGA,160002.00,9106.2180069,N,14005.1791604,E,5,11,1.1,32.072,M,38.037,M,0.0,"), 2, 18,
+    expect_error(r + nmea_sentence("GPGGA,160002.00,9106.2180069,N,14005.1791604,E,5,11,1.1,32.072,M,38.037,M,0.0,"), 2, 18,
                  "latitude (ddmm.mmmm) out of range");
-    expect_error(sentence("GPRMC,160002.00,A,3606.2180069,N,14005.1791604,E,0.00,0.00,310219,0.0,E,D") + "\n" + kGga, 1,
+    expect_error(nmea_sentence("GPRMC,160002.00,A,3606.2180069,N,14005.1791604,E,0.00,0.00,310219,0.0,E,D") + "\n" + kGga, 1,
                  61, "RMC date out of range");
-    expect_error(sentence("GPRMC,160002.00,A,3606.2180069,N,14005.1791604,E,0.00,0.00,27081,0.0,E,D") + "\n" + kGga, 1,
+    expect_error(nmea_sentence("GPRMC,160002.00,A,3606.2180069,N,14005.1791604,E,0.00,0.00,27081,0.0,E,D") + "\n" + kGga, 1,
                  61, "bad RMC date");
-    expect_error(sentence("GPRMC,160002.00,X,3606.2180069,N,14005.1791604,E,0.00,0.00,270819,0.0,E,D") + "\n" + kGga, 1,
+    expect_error(nmea_sentence("GPRMC,160002.00,X,3606.2180069,N,14005.1791604,E,0.00,0.00,270819,0.0,E,D") + "\n" + kGga, 1,
                  18, "bad RMC status");
     // Truncated sentences: the column is the end of the data.
-    expect_error(r + sentence("GPGGA,160002.00,3606.2180069,N,14005.1791604,E,5,11,1.1,32.072,M"), 2, 66,
+    expect_error(r + nmea_sentence("GPGGA,160002.00,3606.2180069,N,14005.1791604,E,5,11,1.1,32.072,M"), 2, 66,
                  "GPGGA has 10 field(s), at least 12 expected");
     expect_error(r + "$GNGGA,160002.00,3606.2180069,N\n", 2, 32, "GNGGA has 3 field(s)");
     expect_error("$GPRMC,160002.00,A,3606.2180069,N,14005.1791604,E\n" + kGga, 1, 50, "GPRMC has 6 field(s)");
     // No GGA, no date. (Other text and binary bytes are no longer errors: see PassesOverAndCountsWhatIsNotNmea.)
     expect_error(r, 0, 0, "no GGA sentence");
     expect_error("", 0, 0, "no GGA sentence");
-    expect_error(r + sentence("GPGGA,160004.00,,,,,0,00,99.9,,,,,,"), 0, 0, "no GGA sentence with a fix");
+    expect_error(r + nmea_sentence("GPGGA,160004.00,,,,,0,00,99.9,,,,,,"), 0, 0, "no GGA sentence with a fix");
     expect_error("\n" + kGga + "\n" + kGga + "\n", 2, 0, "no RMC sentence");
     expect_error(r + "hello\n" + std::string("\x1f\x8b\0\0", 4), 0, 0,
                  "no GGA sentence, nor GNS (skipped: 1 line of other text, 1 run of binary data)");
-    expect_error(r + sentence("GPGNS,160002.00,3606.2180069,N,14005.1791604,E,AX,11,1.1,32.072,38.037,,"), 2, 49,
+    expect_error(r + nmea_sentence("GPGNS,160002.00,3606.2180069,N,14005.1791604,E,AX,11,1.1,32.072,38.037,,"), 2, 49,
                  "bad GNS mode 'AX'");
-    expect_error(r + sentence("GPZDA,160002.00,31,02,2024,00,00"), 2, 18, "ZDA date out of range: '31,02,2024'");
+    expect_error(r + nmea_sentence("GPZDA,160002.00,31,02,2024,00,00"), 2, 18, "ZDA date out of range: '31,02,2024'");
 }
 
 // f.skip_counts as a map, for comparison.
@@ -253,7 +247,7 @@ std::string gga(const std::string& talker, const std::string& time, int k, int q
                 const std::string& sep_unit = "M") {
     char lat[32];
     std::snprintf(lat, sizeof lat, "3606.%04d", 2180 + k);
-    return sentence(talker + "GGA," + time + "," + lat + ",N,14005.1791604,E," + std::to_string(quality) +
+    return nmea_sentence(talker + "GGA," + time + "," + lat + ",N,14005.1791604,E," + std::to_string(quality) +
                     ",11,1.1,32.072,M," + sep + "," + sep_unit + ",0.0,");
 }
 
@@ -291,13 +285,13 @@ TEST(Nmea, PassesOverAndCountsWhatIsNotNmea) {
 TEST(Nmea, ZdaDatesGnsTalkersAndRepeatedEpochs) {
     // Dated by ZDA only (before and across midnight); GNS mode indicators → GGA quality; every talker;
     // a GNS with the time of the GGA before it is the same epoch.
-    const std::string text = gga("QZ", "235958.00", 0, 1) + "\n" + sentence("GPZDA,235958.00,31,12,2023,00,00") + "\n" +
-                             sentence("GNGNS,235959.00,3606.2181,N,14005.1791604,E,RNN,12,0.8,32.072,38.037,1.0,0001") +
-                             "\n" + sentence("GAGNS,235959.00,3606.2189,N,14005.1791604,E,AF,12,0.8,32.0,38.0,,") + "\n" +
-                             sentence("GBGNS,000000.00,3606.2182,N,14005.1791604,E,NNF,12,0.8,32.072,38.037,,") + "\n" +
-                             sentence("BDGNS,000001.00,3606.2183,N,14005.1791604,E,NA,12,0.8,32.072,38.037,,") + "\n" +
-                             sentence("GLGNS,000002.00,3606.2184,N,14005.1791604,E,NN,12,0.8,32.072,38.037,,") + "\n" +
-                             gga("GA", "000003.00", 5, 2) + "\n" + sentence("GPZDA,,,,,,") + "\n";
+    const std::string text = gga("QZ", "235958.00", 0, 1) + "\n" + nmea_sentence("GPZDA,235958.00,31,12,2023,00,00") + "\n" +
+                             nmea_sentence("GNGNS,235959.00,3606.2181,N,14005.1791604,E,RNN,12,0.8,32.072,38.037,1.0,0001") +
+                             "\n" + nmea_sentence("GAGNS,235959.00,3606.2189,N,14005.1791604,E,AF,12,0.8,32.0,38.0,,") + "\n" +
+                             nmea_sentence("GBGNS,000000.00,3606.2182,N,14005.1791604,E,NNF,12,0.8,32.072,38.037,,") + "\n" +
+                             nmea_sentence("BDGNS,000001.00,3606.2183,N,14005.1791604,E,NA,12,0.8,32.072,38.037,,") + "\n" +
+                             nmea_sentence("GLGNS,000002.00,3606.2184,N,14005.1791604,E,NN,12,0.8,32.072,38.037,,") + "\n" +
+                             gga("GA", "000003.00", 5, 2) + "\n" + nmea_sentence("GPZDA,,,,,,") + "\n";
     const SolutionFile f = parse_nmea(text, "zda.nmea");
     ASSERT_EQ(f.epochs.size(), 5u);
     EXPECT_EQ(f.epochs[0].time, seconds_since_gps_epoch(2023, 12, 31, 23, 59, 58));  // before the first ZDA
@@ -320,7 +314,7 @@ TEST(Nmea, ZdaDatesGnsTalkersAndRepeatedEpochs) {
 
 TEST(Nmea, EmptySeparationMeansTheAltitudeIsTheHeightSaidOnce) {
     const std::string text = kRmc + "\n" + gga("GN", "160002.00", 0, 4, "", "") + "\n" + gga("GN", "160003.00", 0, 4, "", "M") + "\n" +
-                             sentence("GNGNS,160004.00,3606.2180,N,14005.1791604,E,R,12,0.8,69.5,,,") + "\n";
+                             nmea_sentence("GNGNS,160004.00,3606.2180,N,14005.1791604,E,R,12,0.8,69.5,,,") + "\n";
     const SolutionFile f = parse_nmea(text, "s");
     ASSERT_EQ(f.epochs.size(), 3u);
     EXPECT_DOUBLE_EQ(f.epochs[0].c, 32.072);

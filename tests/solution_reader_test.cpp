@@ -7,6 +7,7 @@
 #include <allan/io/solution_reader.hpp>
 #include <allan/io/text_series.hpp>
 
+#include "support/nmea_sentence.hpp"
 #include "support/pbo_sample.hpp"
 #include "support/reference.hpp"
 #include "support/scratch.hpp"
@@ -20,6 +21,8 @@
 #include <string>
 
 namespace {
+
+using allan::test::nmea_line;
 
 using namespace allan::io;
 using allan::test::data_path;
@@ -95,15 +98,6 @@ TEST(SolutionReader, GenericTableOfTimeAndEcef) {
     EXPECT_THROW(read_solution(path, "table:xyz:1,2,3,0"), allan::invalid_argument);
 }
 
-// "$" + body + "*hh".
-std::string sentence(const std::string& body) {
-    unsigned sum = 0;
-    for (char c : body) sum ^= static_cast<unsigned char>(c);
-    char hex[4];
-    std::snprintf(hex, sizeof hex, "%02X", sum);
-    return "$" + body + "*" + hex + "\r\n";
-}
-
 // A NAV-TIMEGPS (week 2100) and a NAV-PVT with a 3D fix at iTOW [ms], latitude 36.1°, longitude 140.08°.
 std::string ubx_epoch(std::uint32_t itow) {
     using allan::test::ubx_frame;
@@ -113,9 +107,9 @@ std::string ubx_epoch(std::uint32_t itow) {
 }
 
 TEST(SolutionReader, UbxDetectedAndPreferredToTheNmeaBesideIt) {
-    const std::string rmc = sentence("GPRMC,000001.00,A,3606.0000,N,14004.8000,E,0.0,0.0,010520,,,A");
-    const std::string gga = sentence("GPGGA,000001.00,3606.0000,N,14004.8000,E,1,08,1.0,30.0,M,40.0,M,,");
-    const std::string gga2 = sentence("GPGGA,000002.00,3606.0000,N,14004.8000,E,1,08,1.0,30.0,M,40.0,M,,");
+    const std::string rmc = nmea_line("GPRMC,000001.00,A,3606.0000,N,14004.8000,E,0.0,0.0,010520,,,A");
+    const std::string gga = nmea_line("GPGGA,000001.00,3606.0000,N,14004.8000,E,1,08,1.0,30.0,M,40.0,M,,");
+    const std::string gga2 = nmea_line("GPGGA,000002.00,3606.0000,N,14004.8000,E,1,08,1.0,30.0,M,40.0,M,,");
     const std::string path = write("mixed.ubx", ubx_epoch(1000) + rmc + gga + ubx_epoch(2000) + gga2);
     const SolutionFile u = read_solution(path);
     EXPECT_EQ(u.format, "ubx-nav-pvt");
@@ -146,8 +140,8 @@ TEST(SolutionReader, UbxDetectedAndPreferredToTheNmeaBesideIt) {
 TEST(SolutionReader, NmeaAfterBinaryBytesAndTheDateOption) {
     // A GGA after binary bytes on its line is still NMEA; a log without RMC/ZDA takes the date option.
     const std::string path = write("binary.nmea", std::string("\x01\x00\xfe", 3) +
-                                                      sentence("GNGGA,120000.00,3606.0000,N,14004.8000,E,4,08,1.0,30.0,M,40.0,M,,") +
-                                                      sentence("GNGGA,120001.00,3606.0000,N,14004.8000,E,4,08,1.0,30.0,M,40.0,M,,"));
+                                                      nmea_line("GNGGA,120000.00,3606.0000,N,14004.8000,E,4,08,1.0,30.0,M,40.0,M,,") +
+                                                      nmea_line("GNGGA,120001.00,3606.0000,N,14004.8000,E,4,08,1.0,30.0,M,40.0,M,,"));
     EXPECT_THROW(read_solution(path), allan::parse_error);  // no date
     const SolutionFile f = read_solution(path, "auto", SolutionReadOptions{"2021-03-04"});
     EXPECT_EQ(f.format, "nmea");

@@ -5,6 +5,7 @@
 #include <allan/error.hpp>
 #include <allan/io/ubx.hpp>
 
+#include "support/nmea_sentence.hpp"
 #include "support/ubx_frame.hpp"
 
 #include <gtest/gtest.h>
@@ -15,6 +16,8 @@
 #include <string>
 
 namespace {
+
+using allan::test::nmea_sentence;
 
 using allan::parse_error;
 using allan::io::parse_ubx;
@@ -55,15 +58,6 @@ std::string sol(std::uint32_t itow, int week, unsigned fix, unsigned flags, std:
 
 std::string posllh(std::uint32_t itow, std::int32_t lat, std::int32_t lon, std::int32_t h) {
     return ubx_frame(0x01, 0x02, UbxPayload(28).u4(0, itow).i4(4, lon).i4(8, lat).i4(12, h).bytes());
-}
-
-// "$" + body + "*hh".
-std::string sentence(const std::string& body) {
-    unsigned sum = 0;
-    for (char c : body) sum ^= static_cast<unsigned char>(c);
-    char hex[4];
-    std::snprintf(hex, sizeof hex, "%02X", sum);
-    return "$" + body + "*" + hex;
 }
 
 std::map<std::string, std::int64_t> counts(const SolutionFile& f) {
@@ -183,8 +177,8 @@ TEST(Ubx, BadChecksumTruncationOtherFramesAndNmea) {
     corrupt[30] = static_cast<char>(corrupt[30] ^ 0x01);  // a bit flipped in the longitude
     const std::string last = pvt(4000, 3, 0x01);
     const std::string bytes = timegps(1000, 2100) + pvt(1000, 3, 0x01) + corrupt + "\r\n" +
-                              sentence("GNGGA,000000.00,3606.2180,N,14005.1791,E,4,12,0.8,32.0,M,38.0,M,,") + "\r\n" +
-                              sentence("GNGSV,1,1,00") + "\r\n" + ubx_frame(0x02, 0x15, std::string(40, '\x11')) + pvt(3000, 3, 0x01) +
+                              nmea_sentence("GNGGA,000000.00,3606.2180,N,14005.1791,E,4,12,0.8,32.0,M,38.0,M,,") + "\r\n" +
+                              nmea_sentence("GNGSV,1,1,00") + "\r\n" + ubx_frame(0x02, 0x15, std::string(40, '\x11')) + pvt(3000, 3, 0x01) +
                               ubx_frame(0x01, 0x07, "") + "noise" + last.substr(0, 50);
     const SolutionFile f = parse_ubx(bytes, "mixed.ubx");
     ASSERT_EQ(f.epochs.size(), 2u);
