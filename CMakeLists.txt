@@ -39,6 +39,7 @@ add_library(allan_io
   src/io/gnss_errors.cpp
   src/io/gsi_coordinates.cpp
   src/io/nmea.cpp
+  src/io/output_file.cpp
   src/io/pbo_pos.cpp
   src/io/rtklib_pos.cpp
   src/io/solution_reader.cpp

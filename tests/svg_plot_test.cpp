@@ -625,7 +625,7 @@ TEST(SvgPlot, WriteSvgToAnUnwritablePathThrowsNamingIt) {
         allan::report::write_svg(chart({dots("E", {1, 10}, {1, 2})}), path);
         FAIL() << "no exception";
     } catch (const allan::invalid_argument& e) {
-        EXPECT_EQ(std::string(e.what()).rfind(path + ": cannot open for writing", 0), 0u) << e.what();
+        EXPECT_EQ(std::string(e.what()).rfind(path + ": cannot create a file in its folder", 0), 0u) << e.what();
     }
     // A bad chart throws before the file is made.
     const std::string scratch = allan::test::scratch_path("never_written.svg");

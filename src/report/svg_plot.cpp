@@ -1,8 +1,6 @@
 #include <allan/error.hpp>
+#include <allan/io/output_file.hpp>
 #include <allan/report/svg_plot.hpp>
-
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -11,12 +9,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <initializer_list>
 #include <limits>
 #include <optional>
 #include <string_view>
-#include <system_error>
 #include <utility>
 
 namespace allan::report {
@@ -704,53 +700,9 @@ std::string to_svg(const LogLogPlot& plot) {
     return doc.take();
 }
 
-namespace {
-
-// The file that writing `path` replaces: a symlink's target, so that the link keeps pointing at it.
-std::filesystem::path replaced_file(const std::string& path) {
-    std::error_code ec;
-    if (!std::filesystem::is_symlink(std::filesystem::symlink_status(path, ec))) return path;
-    const std::filesystem::path target = std::filesystem::canonical(path, ec);
-    return ec ? std::filesystem::path(path) : target;
-}
-
-// The replaced file's mode, or 0666 less the umask for a new one (what fopen gives).
-mode_t mode_of(const std::filesystem::path& target) {
-    struct stat old {};
-    if (::stat(target.c_str(), &old) == 0) return old.st_mode & 07777;
-    const mode_t mask = ::umask(0);
-    ::umask(mask);
-    return 0666 & ~mask;
-}
-
-// All of `text` to the descriptor; false (errno set) on a failed write.
-bool write_all(int fd, const std::string& text) {
-    for (std::size_t done = 0; done < text.size();) {
-        const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) return false;
-        done += static_cast<std::size_t>(n);
-    }
-    return true;
-}
-
-}  // namespace
-
 void write_svg(const LogLogPlot& plot, const std::string& path) {
-    const std::string text = to_svg(plot);  // a bad plot throws before the file is touched
-    // Written beside the file and renamed over it once complete: a failed write leaves the old file
-    // (DESIGN §2: never harm an input).
-    const std::filesystem::path target = replaced_file(path);
-    std::string temporary = (target.parent_path() / ("." + target.filename().string() + ".XXXXXX")).string();
-    const int fd = ::mkstemp(temporary.data());
-    if (fd < 0) detail::throw_invalid_argument(path + ": cannot open for writing: " + std::strerror(errno));
-    bool ok = ::fchmod(fd, mode_of(target)) == 0 && write_all(fd, text);
-    std::string reason = ok ? "" : std::strerror(errno);
-    ok = ::close(fd) == 0 && ok;
-    if (ok && std::rename(temporary.c_str(), target.c_str()) == 0) return;
-    if (reason.empty()) reason = std::strerror(errno);
-    ::unlink(temporary.c_str());
-    detail::throw_invalid_argument(path + ": cannot write: " + reason);
+    // to_svg first: a bad plot throws before the file is touched; the file is replaced only once written.
+    io::write_output(path, to_svg(plot));
 }
 
 }  // namespace allan::report
