@@ -261,11 +261,11 @@ void print_accuracy(const AnalyzeOptions& o, const SolutionErrors& read, const s
                 s.reference.lat, s.reference.lon, s.reference.h);
     std::fputs(solution_file_notes(read.file).c_str(), stdout);
     if (read.window) std::printf("# %s\n", window_text(*read.window).c_str());
-    if (s.gaps > 0)
-        std::printf("#   gaps in the Allan terms: %s\n",
-                    o.gaps.policy == "strict" ? "strict (a term only if all its epochs are valid)"
-                                              : ("tolerant (a cluster mean of its valid epochs when at least " +
-                                                 std::to_string(o.gaps.min_valid).substr(0, 4) + " of them are)").c_str());
+    if (s.gaps > 0 && o.gaps.policy == "strict")
+        std::printf("#   gaps in the Allan terms: strict (a term only if all its epochs are valid)\n");
+    else if (s.gaps > 0)
+        std::printf("#   gaps in the Allan terms: tolerant (a cluster mean of its valid epochs when at least %.2f of them are)\n",
+                    o.gaps.min_valid);
     std::printf("\naccuracy [%s]       mean        std        rms   max|err|\n", u.name.c_str());
     const io::AxisStatistics* stats[] = {&st.e, &st.n, &st.u};
     const char* names[] = {"E", "N", "U"};
