@@ -20,6 +20,7 @@ endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)  # header-only Boost.Math: chi-square quantiles
 find_package(ZLIB REQUIRED)
+find_package(Threads REQUIRED)  # allan/parallel.hpp
 # Debian's libgeographiclib-dev ships a find module, not a package config.
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
 find_package(GeographicLib REQUIRED)
@@ -30,7 +31,7 @@ add_library(allan::allan ALIAS allan)
 target_include_directories(allan INTERFACE "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>"
                                            "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
 target_compile_features(allan INTERFACE cxx_std_17)
-target_link_libraries(allan INTERFACE Eigen3::Eigen Boost::headers)
+target_link_libraries(allan INTERFACE Eigen3::Eigen Boost::headers Threads::Threads)
 
 # --- allan::io: the compiled readers ---------------------------------------------------------------
 add_library(allan_io

@@ -16,6 +16,7 @@
 #include <allan/model_spec.hpp>
 #include <allan/models.hpp>
 #include <allan/noise_id.hpp>
+#include <allan/parallel.hpp>
 #include <allan/psd.hpp>
 #include <allan/read_off.hpp>
 #include <allan/resolution.hpp>
