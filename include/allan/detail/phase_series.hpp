@@ -5,8 +5,11 @@
 
 #include <allan/curve.hpp>
 #include <allan/detail/compensated_sum.hpp>
+#include <allan/detail/simd_kernels.hpp>
 #include <allan/detail/work_buffer.hpp>
 #include <allan/error.hpp>
+#include <allan/parallel.hpp>
+#include <allan/simd.hpp>
 
 #include <Eigen/Core>
 
@@ -14,6 +17,7 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace allan::detail {
@@ -80,11 +84,61 @@ struct PhaseSeries {
     }
 };
 
+/// Samples per block of the mean and the cumulative sum: blocks are fixed (never a function of the
+/// thread count), so the phase series is bitwise the same for any count; below eight blocks (~5e5
+/// samples) one thread does it all.
+constexpr std::int64_t samples_per_block = std::int64_t(1) << 16;
+constexpr std::int64_t min_blocks_per_thread = 4;
+
+/// Whether parallel_for(blocks, …, min_blocks_per_thread) would start threads.
+inline bool runs_in_parallel(std::int64_t blocks) {
+    return !inside_parallel_task() && threads() > 1 && blocks / min_blocks_per_thread >= 2;
+}
+
+/// The data as contiguous doubles when they are (the SIMD kernels read them in place), else nullptr.
+template <class Derived>
+const double* contiguous_doubles(const Eigen::DenseBase<Derived>& data) {
+    if constexpr (std::is_same_v<typename Derived::Scalar, double> && (int(Derived::Flags) & Eigen::DirectAccessBit) != 0) {
+        if (data.derived().innerStride() == 1) return data.derived().data();
+    }
+    return nullptr;
+}
+
 /// Sum and count of the valid (non-NaN) samples; throws on an infinite one.
 template <class Acc, class Derived>
 Acc sum_of_valid(const Eigen::DenseBase<Derived>& data, std::int64_t& missing) {
     missing = 0;
     const std::int64_t n = data.size();
+#if ALLAN_SIMD_X86
+    if constexpr (std::is_same_v<Acc, double>) {
+        const double* y = contiguous_doubles(data);
+        if (y != nullptr && simd_path() != SimdPath::portable) {
+            // One pass in fixed blocks: compensated lanes per block, blocks compensated in order.
+            const std::int64_t blocks = (n + samples_per_block - 1) / samples_per_block;
+            std::vector<double> sums(static_cast<std::size_t>(blocks));
+            std::vector<std::int64_t> nans(static_cast<std::size_t>(blocks));
+            parallel_for(
+                blocks,
+                [&](std::int64_t b) {
+                    const std::int64_t first = b * samples_per_block, count = std::min(samples_per_block, n - first);
+                    sums[static_cast<std::size_t>(b)] =
+                        simd::valid_sum_avx2(y + first, count, nans[static_cast<std::size_t>(b)]);
+                },
+                min_blocks_per_thread);
+            CompensatedSum<double> total;
+            std::int64_t nan_count = 0;
+            for (std::int64_t b = 0; b < blocks; ++b) {
+                total.add(sums[static_cast<std::size_t>(b)]);
+                nan_count += nans[static_cast<std::size_t>(b)];
+            }
+            // A non-finite sum means an infinite sample (or overflow): the loop below says which.
+            if (std::isfinite(total.value())) {
+                missing = nan_count;
+                return total.value();
+            }
+        }
+    }
+#endif
     CompensatedSum<Acc> total;
     if (data.allFinite()) {
         // Fast path: vectorised sums of short blocks, compensated across blocks.
@@ -105,30 +159,94 @@ Acc sum_of_valid(const Eigen::DenseBase<Derived>& data, std::int64_t& missing) {
     return total.value();
 }
 
-/// x_{k+1} = x_k + (y_k − mean), x_0 = 0, NaN samples adding nothing. Four samples per step keep the
-/// dependency chain short; the running total is compensated (Neumaier), so each x_k is nearly exact.
+/// One block of the cumulative sum: out[k] = off_hi + (off_lo + L_{k+1}) for k < count, with L the
+/// block-local running total of y_{first+j} − mean (NaN samples adding nothing), compensated (Neumaier)
+/// every four samples, whose final value is returned as total_hi + total_lo. With a zero offset, out
+/// holds L itself, and adding the offset later gives the same bits (cumulative_sum's parallel passes).
 template <class Acc, class Derived>
-void cumulative_sum(const Eigen::DenseBase<Derived>& y, Acc mean, Acc* x) {
-    const std::int64_t n = y.size();
+void cumulative_block(const Eigen::DenseBase<Derived>& y, std::int64_t first, std::int64_t count, Acc mean, Acc off_hi,
+                      Acc off_lo, Acc* out, Acc& total_hi, Acc& total_lo) {
+#if ALLAN_SIMD_X86
+    if constexpr (std::is_same_v<Acc, double>) {
+        const double* data = contiguous_doubles(y);
+        if (data != nullptr && simd_path() != SimdPath::portable) {
+            simd::cumulative_block_avx2(data + first, count, mean, off_hi, off_lo, out, total_hi, total_lo);
+            return;
+        }
+    }
+#endif
     auto centred = [&](std::int64_t k) {
-        const Acc v = static_cast<Acc>(y(k));
+        const Acc v = static_cast<Acc>(y(first + k));
         return std::isnan(v) ? Acc(0) : v - mean;
     };
     Acc hi = 0, lo = 0;
-    x[0] = 0;
     std::int64_t k = 0;
-    for (; k + 4 <= n; k += 4) {
+    for (; k + 4 <= count; k += 4) {
         const Acc p1 = centred(k), p2 = p1 + centred(k + 1), p3 = p2 + centred(k + 2), p4 = p3 + centred(k + 3);
-        x[k + 1] = hi + (lo + p1);
-        x[k + 2] = hi + (lo + p2);
-        x[k + 3] = hi + (lo + p3);
-        x[k + 4] = hi + (lo + p4);
+        out[k] = off_hi + (off_lo + (hi + (lo + p1)));
+        out[k + 1] = off_hi + (off_lo + (hi + (lo + p2)));
+        out[k + 2] = off_hi + (off_lo + (hi + (lo + p3)));
+        out[k + 3] = off_hi + (off_lo + (hi + (lo + p4)));
         neumaier_add(hi, lo, p4);  // the running total, compensated
     }
-    for (; k < n; ++k) {
+    for (; k < count; ++k) {
         neumaier_add(hi, lo, centred(k));
-        x[k + 1] = hi + lo;
+        out[k] = off_hi + (off_lo + (hi + lo));
     }
+    total_hi = hi;
+    total_lo = lo;
+}
+
+/// x_{k+1} = x_k + (y_k − mean), x_0 = 0, NaN samples adding nothing, in fixed blocks: each block's
+/// local running total (compensated), block offsets summed in order (compensated), so each x_k is
+/// nearly exact. Large series run the blocks on the library's threads: local totals in parallel, the
+/// offsets in order, the offsets added in parallel — the same bits as the one-thread single pass.
+template <class Acc, class Derived>
+void cumulative_sum(const Eigen::DenseBase<Derived>& y, Acc mean, Acc* x) {
+    const std::int64_t n = y.size();
+    const std::int64_t blocks = (n + samples_per_block - 1) / samples_per_block;
+    x[0] = 0;
+    auto count_of = [&](std::int64_t b) { return std::min(samples_per_block, n - b * samples_per_block); };
+    Acc off_hi = 0, off_lo = 0;
+    auto advance = [&](Acc total_hi, Acc total_lo) {
+        neumaier_add(off_hi, off_lo, total_hi);
+        off_lo += total_lo;
+    };
+    if (!runs_in_parallel(blocks)) {
+        for (std::int64_t b = 0; b < blocks; ++b) {
+            Acc total_hi, total_lo;
+            cumulative_block(y, b * samples_per_block, count_of(b), mean, off_hi, off_lo, x + b * samples_per_block + 1,
+                             total_hi, total_lo);
+            advance(total_hi, total_lo);
+        }
+        return;
+    }
+    std::vector<Acc> totals(static_cast<std::size_t>(2 * blocks));
+    parallel_for(
+        blocks,
+        [&](std::int64_t b) {
+            const auto u = static_cast<std::size_t>(2 * b);
+            cumulative_block(y, b * samples_per_block, count_of(b), mean, Acc(0), Acc(0), x + b * samples_per_block + 1,
+                             totals[u], totals[u + 1]);
+        },
+        min_blocks_per_thread);
+    std::vector<Acc> offsets(static_cast<std::size_t>(2 * blocks));
+    for (std::int64_t b = 0; b < blocks; ++b) {
+        const auto u = static_cast<std::size_t>(2 * b);
+        offsets[u] = off_hi;
+        offsets[u + 1] = off_lo;
+        advance(totals[u], totals[u + 1]);
+    }
+    parallel_for(
+        blocks - 1,
+        [&](std::int64_t t) {
+            const std::int64_t b = t + 1;  // block 0 has offset 0
+            const auto u = static_cast<std::size_t>(2 * b);
+            const Acc hi = offsets[u], lo = offsets[u + 1];
+            Acc* out = x + b * samples_per_block + 1;
+            for (std::int64_t k = 0, c = count_of(b); k < c; ++k) out[k] = hi + (lo + out[k]);
+        },
+        min_blocks_per_thread);
 }
 
 /// Builds the working phase series from rate or phase samples at interval tau0 [s].

@@ -8,11 +8,15 @@
 #include <allan/detail/compensated_sum.hpp>
 #include <allan/detail/phase_series.hpp>
 #include <allan/detail/prefix_sum.hpp>
+#include <allan/detail/simd_kernels.hpp>
+#include <allan/parallel.hpp>
+#include <allan/simd.hpp>
 
 #include <Eigen/Core>
 
 #include <algorithm>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 namespace allan::detail {
@@ -64,14 +68,55 @@ bool tolerant_difference(const PhaseSeries<Acc>& s, std::int64_t i, std::int64_t
 template <class Acc>
 using ConstMap = Eigen::Map<const Eigen::Matrix<Acc, Eigen::Dynamic, 1>>;
 
-/// d-th difference with lag m at i: x_{i+2m} − 2x_{i+m} + x_i (order 2) or
-/// x_{i+3m} − 3x_{i+2m} + 3x_{i+m} − x_i (order 3), over `count` consecutive i from x.
+/// Σ d_i² of the d-th difference with lag m at i: x_{i+2m} − 2x_{i+m} + x_i (order 2) or
+/// x_{i+3m} − 3x_{i+2m} + 3x_{i+m} − x_i (order 3), over `count` consecutive i from x, on one thread
+/// with the SIMD path of simd.hpp (double only; others and the portable path use Eigen's packets).
 template <class Acc>
 Acc squared_differences(const Acc* x, std::int64_t m, std::int64_t count, int order) {
+#if ALLAN_SIMD_X86
+    if constexpr (std::is_same_v<Acc, double>) {
+        const SimdPath path = simd_path();
+        if (path == SimdPath::avx2) return simd::difference_squares_avx2(x, m, count, order);
+        if (path == SimdPath::avx512) return simd::difference_squares_avx512(x, m, count, order);
+    }
+#endif
     if (order == 2) return (ConstMap<Acc>(x + 2 * m, count) - Acc(2) * ConstMap<Acc>(x + m, count) + ConstMap<Acc>(x, count)).squaredNorm();
     return (ConstMap<Acc>(x + 3 * m, count) - Acc(3) * ConstMap<Acc>(x + 2 * m, count) +
             Acc(3) * ConstMap<Acc>(x + m, count) - ConstMap<Acc>(x, count))
         .squaredNorm();
+}
+
+/// Terms per task of the long gap-free sums: a task is a fixed range of i (never a function of the
+/// thread count), so a sum is bitwise the same for any count. Below eight tasks (~5e5 terms) one
+/// thread does it all: starting threads costs more than it saves.
+constexpr std::int64_t terms_per_task = std::int64_t(1) << 16;
+constexpr std::int64_t min_tasks_per_thread = 4;
+
+/// `sum(first, count)` over [0, count) cut into fixed tasks, on up to threads() threads; the task sums
+/// are combined in task order, compensated (Neumaier).
+template <class Acc, class RangeSum>
+Acc sum_in_tasks(std::int64_t count, RangeSum&& sum) {
+    if (count <= terms_per_task) return count > 0 ? sum(std::int64_t(0), count) : Acc(0);
+    const std::int64_t tasks = (count + terms_per_task - 1) / terms_per_task;
+    std::vector<Acc> partial(static_cast<std::size_t>(tasks));
+    parallel_for(
+        tasks,
+        [&](std::int64_t t) {
+            const std::int64_t first = t * terms_per_task;
+            partial[static_cast<std::size_t>(t)] = sum(first, std::min(terms_per_task, count - first));
+        },
+        min_tasks_per_thread);
+    CompensatedSum<Acc> total;
+    for (const Acc& p : partial) total.add(p);
+    return total.value();
+}
+
+/// squared_differences over a long range, in fixed tasks on the library's threads.
+template <class Acc>
+Acc squared_differences_parallel(const Acc* x, std::int64_t m, std::int64_t count, int order) {
+    return sum_in_tasks<Acc>(count, [&](std::int64_t first, std::int64_t n) {
+        return squared_differences(x + first, m, n, order);
+    });
 }
 
 /// Sum of squared differences of the given order (2 Allan, 3 Hadamard) over i = 0, stride, 2·stride, …
@@ -84,7 +129,7 @@ TermSum<Acc> sum_differences(const PhaseSeries<Acc>& s, std::int64_t m, std::int
     const Acc* x = s.x.data();
     if (!s.has_gaps() && stride == 1) {
         r.n = last + 1;
-        r.sum = squared_differences(x, m, r.n, order);
+        r.sum = squared_differences_parallel(x, m, r.n, order);
         return r;
     }
     if (s.tolerant()) {
@@ -110,23 +155,38 @@ TermSum<Acc> sum_differences(const PhaseSeries<Acc>& s, std::int64_t m, std::int
 }
 
 /// Overlapping sums for every m at once (no gaps). Each m alone streams the whole series from memory;
-/// walking the series in cache-sized chunks and doing every m on a chunk reads the windows x[s + m],
-/// x[s + 2m] that the m's share only once, which halves the memory traffic at N = 1e7.
+/// walking the series in short chunks and doing every m, in ascending order, on a chunk reads each
+/// window x[s + k] once per chunk where the m's share it (octave grid: 2m of one m is m of the next), and
+/// from L1 for the second use. Tasks are fixed groups of chunks, their sums combined in task order.
 template <class Acc>
 std::vector<TermSum<Acc>> overlapping_sums_all(const PhaseSeries<Acc>& s, const std::vector<std::int64_t>& ms,
                                                int order) {
-    constexpr std::int64_t chunk = 4096;  // 32 KiB of doubles per window; ~25 windows fit in L2
+    constexpr std::int64_t chunk = 1024;  // 8 KiB of doubles per window: three windows stay in L1
+    constexpr std::int64_t chunks_per_task = terms_per_task / chunk;
     const Acc* x = s.x.data();
-    std::vector<CompensatedSum<Acc>> sums(ms.size());
-    for (std::int64_t first = 0; first < s.points(); first += chunk) {
-        for (std::size_t j = 0; j < ms.size(); ++j) {
-            const std::int64_t end = std::min(first + chunk, s.points() - order * ms[j]);  // one past the last i
-            if (end > first) sums[j].add(squared_differences(x + first, ms[j], end - first, order));
-        }
+    const std::int64_t points = s.points();
+    const std::size_t k = ms.size();
+    const std::int64_t tasks = (points + terms_per_task - 1) / terms_per_task;
+    std::vector<Acc> partial(static_cast<std::size_t>(tasks) * k, Acc(0));  // task t, m j at t·k + j
+    parallel_for(
+        tasks,
+        [&](std::int64_t t) {
+            Acc* sums = partial.data() + static_cast<std::size_t>(t) * k;
+            const std::int64_t task_end = std::min(points, (t + 1) * terms_per_task);
+            for (std::int64_t first = t * chunks_per_task * chunk; first < task_end; first += chunk) {
+                for (std::size_t j = 0; j < k; ++j) {
+                    const std::int64_t end = std::min(first + chunk, points - order * ms[j]);  // one past the last i
+                    if (end > first) sums[j] += squared_differences(x + first, ms[j], end - first, order);
+                }
+            }
+        },
+        min_tasks_per_thread);
+    std::vector<TermSum<Acc>> out(k);
+    for (std::size_t j = 0; j < k; ++j) {
+        CompensatedSum<Acc> total;
+        for (std::int64_t t = 0; t < tasks; ++t) total.add(partial[static_cast<std::size_t>(t) * k + j]);
+        out[j] = {total.value(), std::max<std::int64_t>(points - order * ms[j], 0)};
     }
-    std::vector<TermSum<Acc>> out(ms.size());
-    for (std::size_t j = 0; j < ms.size(); ++j)
-        out[j] = {sums[j].value(), std::max<std::int64_t>(s.points() - order * ms[j], 0)};
     return out;
 }
 
@@ -160,6 +220,24 @@ TermSum<Acc> sum_modified_tolerant(const PhaseSeries<Acc>& s, std::int64_t m) {
     return r;
 }
 
+/// Σ_{j<count} (R2 − 2R1 + R0)² for the k-th range sums of m points R_k = (hi_{j+(k+1)m} − hi_{j+km}) +
+/// (lo_{j+(k+1)m} − lo_{j+km}) of a double-double prefix sum, on one thread, on the SIMD path of simd.hpp.
+template <class Acc>
+Acc modified_squares(const Acc* hi, const Acc* lo, std::int64_t m, std::int64_t count) {
+#if ALLAN_SIMD_X86
+    if constexpr (std::is_same_v<Acc, double>) {
+        const SimdPath path = simd_path();
+        if (path == SimdPath::avx2) return simd::modified_squares_avx2(hi, lo, m, count);
+        if (path == SimdPath::avx512) return simd::modified_squares_avx512(hi, lo, m, count);
+    }
+#endif
+    auto range_sums = [&](std::int64_t k) {
+        return (ConstMap<Acc>(hi + (k + 1) * m, count) - ConstMap<Acc>(hi + k * m, count)) +
+               (ConstMap<Acc>(lo + (k + 1) * m, count) - ConstMap<Acc>(lo + k * m, count));
+    };
+    return (range_sums(2) - Acc(2) * range_sums(1) + range_sums(0)).squaredNorm();
+}
+
 /// Modified Allan variance terms (NIST SP 1065 eq. 15): Σ_{i=j}^{j+m−1} (x_{i+2m} − 2x_{i+m} + x_i) for
 /// j = 0 … N_x − 3m, each as D3 − 2·D2 + D1 of three adjacent range sums of m points.
 template <class Acc>
@@ -168,14 +246,10 @@ TermSum<Acc> sum_modified(const PhaseSeries<Acc>& s, const PrefixSum<Acc>& prefi
     const std::int64_t last = s.points() - 3 * m;
     if (last < 0) return r;
     if (!s.has_gaps()) {
-        // Vectorised over j: the k-th range sum of m points is (hi_{j+(k+1)m} − hi_{j+km}) + (lo_… − lo_…).
-        const std::int64_t count = last + 1;
-        auto range_sums = [&](std::int64_t k) {
-            return (ConstMap<Acc>(prefix.hi() + (k + 1) * m, count) - ConstMap<Acc>(prefix.hi() + k * m, count)) +
-                   (ConstMap<Acc>(prefix.lo() + (k + 1) * m, count) - ConstMap<Acc>(prefix.lo() + k * m, count));
-        };
-        r.n = count;
-        r.sum = (range_sums(2) - Acc(2) * range_sums(1) + range_sums(0)).squaredNorm();
+        r.n = last + 1;
+        r.sum = sum_in_tasks<Acc>(r.n, [&](std::int64_t first, std::int64_t n) {
+            return modified_squares(prefix.hi() + first, prefix.lo() + first, m, n);
+        });
         return r;
     }
     if (s.tolerant()) return sum_modified_tolerant(s, m);
@@ -247,7 +321,7 @@ TermSum<Acc> sum_total(const PhaseSeries<Acc>& reflected, std::int64_t nx, std::
     const Acc* x = reflected.x.data();
     if (!reflected.has_gaps()) {
         r.n = nx - 2;
-        r.sum = squared_differences(x + first, m, r.n, 2);
+        r.sum = squared_differences_parallel(x + first, m, r.n, 2);
         return r;
     }
     if (reflected.tolerant()) {

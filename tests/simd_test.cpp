@@ -1,0 +1,184 @@
+// The SIMD dispatch (simd.hpp) and the threaded kernels: every path the machine runs, at 1, 2, 3 and 8
+// threads, against the portable one-thread curves (1e-12 relative), against the statistics evaluated from
+// their definitions (support/brute_force.hpp), and bitwise across thread counts on one path.
+
+#include <allan/hadamard.hpp>
+#include <allan/parallel.hpp>
+#include <allan/simd.hpp>
+#include <allan/total.hpp>
+#include <allan/variance.hpp>
+
+#include "support/brute_force.hpp"
+#include "support/matchers.hpp"
+#include "support/random.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+namespace {
+
+using allan::Curve;
+using allan::SimdPath;
+using allan::Statistic;
+
+const unsigned kThreadCounts[] = {1, 2, 3, 8};
+
+// 2^20 + 5 samples: 17 blocks of the mean and cumulative sum, 17 tasks of the term sums, so up to four
+// threads take part; the odd length leaves a tail in every vector loop. White noise plus a random walk
+// plus an ECEF-sized offset (DESIGN §2), so that the mean removal and the compensated sums matter.
+Eigen::VectorXd series(bool with_gaps) {
+    const Eigen::Index n = (Eigen::Index(1) << 20) + 5;
+    Eigen::VectorXd y = allan::test::gaussian_white(n, 7);
+    const Eigen::VectorXd steps = allan::test::gaussian_white(n, 8, 1e-3);
+    double walk = 0;
+    for (Eigen::Index k = 0; k < n; ++k) {
+        walk += steps(k);
+        y(k) += walk + 6.4e6;
+    }
+    if (with_gaps) {
+        for (Eigen::Index k = 1000; k < 1010; ++k) y(k) = NAN;
+        for (Eigen::Index k = 500000; k < 500100; ++k) y(k) = NAN;
+        y(77) = NAN;
+        y(n - 3) = NAN;
+    }
+    return y;
+}
+
+Curve curve_of(Statistic stat, const Eigen::VectorXd& y) {
+    const auto none = allan::IntervalOptions::none();
+    const auto grid = allan::TauGrid::octave();
+    switch (stat) {
+        case Statistic::oadev: return allan::overlapping_avar(y, 1.0, grid, allan::DataKind::rate, none);
+        case Statistic::adev: return allan::avar(y, 1.0, grid, allan::DataKind::rate, none);
+        case Statistic::mdev: return allan::modified_avar(y, 1.0, grid, allan::DataKind::rate, none);
+        case Statistic::ohdev: return allan::overlapping_hadamard_var(y, 1.0, grid, allan::DataKind::rate, none);
+        case Statistic::totdev:
+            return allan::total_var(y, 1.0, grid, allan::DataKind::rate, none, allan::GapOptions::strict(),
+                                    allan::BiasCorrection::none);
+        default: throw std::logic_error("not in this test");
+    }
+}
+
+const Statistic kStatistics[] = {Statistic::oadev, Statistic::adev, Statistic::mdev, Statistic::ohdev, Statistic::totdev};
+
+std::string label(SimdPath path, unsigned threads, Statistic stat, bool gaps) {
+    return std::string(allan::to_string(path)) + ", " + std::to_string(threads) + " threads, " + allan::to_string(stat) +
+           (gaps ? ", gaps" : ", no gaps");
+}
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+TEST(SimdDispatch, PortableIsAlwaysAvailableAndListedFirst) {
+    const std::vector<SimdPath> paths = allan::available_simd_paths();
+    ASSERT_FALSE(paths.empty());
+    EXPECT_EQ(paths.front(), SimdPath::portable);
+    EXPECT_NE(std::find(paths.begin(), paths.end(), allan::simd_path()), paths.end());
+    EXPECT_STREQ(allan::to_string(SimdPath::portable), "portable");
+    EXPECT_STREQ(allan::to_string(SimdPath::avx2), "avx2");
+    EXPECT_STREQ(allan::to_string(SimdPath::avx512), "avx512");
+}
+
+TEST(SimdDispatch, SettingAPathTheMachineLacksThrowsAndKeepsTheSetting) {
+    const SimdPath before = allan::simd_path();
+    const std::vector<SimdPath> paths = allan::available_simd_paths();
+    for (SimdPath p : {SimdPath::portable, SimdPath::avx2, SimdPath::avx512}) {
+        if (std::find(paths.begin(), paths.end(), p) != paths.end()) {
+            allan::ScopedSimdPath scoped(p);
+            EXPECT_EQ(allan::simd_path(), p);
+        } else {
+            EXPECT_THROW(allan::set_simd_path(p), allan::invalid_argument);
+            EXPECT_EQ(allan::simd_path(), before);
+        }
+    }
+    EXPECT_EQ(allan::simd_path(), before);
+}
+
+TEST(SimdDispatch, EnvironmentNamesTheInitialPathOrGetsTheBestAvailable) {
+    const char* saved = std::getenv("ALLAN_SIMD");
+    const std::string previous = saved != nullptr ? saved : "";
+    const std::vector<SimdPath> paths = allan::available_simd_paths();
+    const SimdPath best = paths.back();
+    for (SimdPath p : {SimdPath::portable, SimdPath::avx2, SimdPath::avx512}) {
+        ::setenv("ALLAN_SIMD", allan::to_string(p), 1);
+        const bool available = std::find(paths.begin(), paths.end(), p) != paths.end();
+        EXPECT_EQ(allan::detail::simd_path_from_environment(), available ? p : best) << allan::to_string(p);
+    }
+    ::setenv("ALLAN_SIMD", "sse9", 1);
+    EXPECT_EQ(allan::detail::simd_path_from_environment(), best);
+    ::unsetenv("ALLAN_SIMD");
+    EXPECT_EQ(allan::detail::simd_path_from_environment(), best);
+    if (saved != nullptr) ::setenv("ALLAN_SIMD", previous.c_str(), 1);
+}
+
+class SimdPaths : public ::testing::TestWithParam<bool> {};
+
+TEST_P(SimdPaths, EveryPathAndThreadCountAgreesWithPortableAndTheDefinition) {
+    const bool gaps = GetParam();
+    const Eigen::VectorXd y = series(gaps);
+    for (Statistic stat : kStatistics) {
+        Curve reference;
+        {
+            allan::ScopedSimdPath portable(SimdPath::portable);
+            allan::ScopedThreads one(1);
+            reference = curve_of(stat, y);
+        }
+        ASSERT_GT(reference.points.size(), 10u);
+        // The definition, evaluated directly from cluster means (O(N·m), long double sums).
+        for (const auto& p : reference.points) {
+            if (p.m != 1 && p.m != 8 && !(p.m == 32 && stat != Statistic::mdev)) continue;
+            const allan::test::BruteForce expected = allan::test::brute_force_rate(stat, y, 1.0, p.m);
+            EXPECT_EQ(p.n, expected.n) << allan::to_string(stat) << " m = " << p.m;
+            EXPECT_REL_NEAR(p.avar, expected.var, 1e-9) << allan::to_string(stat) << " m = " << p.m;
+        }
+        for (SimdPath path : allan::available_simd_paths()) {
+            allan::ScopedSimdPath scoped(path);
+            Curve first_count;
+            for (unsigned threads : kThreadCounts) {
+                allan::ScopedThreads t(threads);
+                const Curve c = curve_of(stat, y);
+                const std::string what = label(path, threads, stat, gaps);
+                ASSERT_EQ(c.points.size(), reference.points.size()) << what;
+                for (std::size_t j = 0; j < c.points.size(); ++j) {
+                    EXPECT_EQ(c.points[j].m, reference.points[j].m) << what;
+                    EXPECT_EQ(c.points[j].n, reference.points[j].n) << what;
+                    EXPECT_REL_NEAR(c.points[j].avar, reference.points[j].avar, 1e-12) << what << " m = " << c.points[j].m;
+                    if (threads != kThreadCounts[0]) {
+                        EXPECT_TRUE(same_bits(c.points[j].avar, first_count.points[j].avar))
+                            << what << " m = " << c.points[j].m << ": " << c.points[j].avar << " vs "
+                            << first_count.points[j].avar << " at 1 thread";
+                    }
+                }
+                if (threads == kThreadCounts[0]) first_count = c;
+            }
+        }
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Data, SimdPaths, ::testing::Values(false, true),
+                         [](const ::testing::TestParamInfo<bool>& data) { return data.param ? "Gaps" : "GapFree"; });
+
+TEST(SimdPhaseData, EveryPathAgreesWithTheDefinitionOnPhaseData) {
+    // Phase data take no cumulative sum: the mean removal and the term kernels alone.
+    const Eigen::VectorXd x = series(false) * 1e-9;
+    for (SimdPath path : allan::available_simd_paths()) {
+        allan::ScopedSimdPath scoped(path);
+        for (unsigned threads : {1u, 3u}) {
+            allan::ScopedThreads t(threads);
+            const Curve c = allan::overlapping_avar(x, 1.0, allan::TauGrid::explicit_list({1, 5, 64, 1000}),
+                                                    allan::DataKind::phase, allan::IntervalOptions::none());
+            for (const auto& p : c.points) {
+                const allan::test::BruteForce expected = allan::test::brute_force_phase(Statistic::oadev, x, 1.0, p.m);
+                EXPECT_EQ(p.n, expected.n);
+                EXPECT_REL_NEAR(p.avar, expected.var, 1e-9) << allan::to_string(path) << " m = " << p.m;
+            }
+        }
+    }
+}
+
+}  // namespace
