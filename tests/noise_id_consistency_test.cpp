@@ -82,13 +82,11 @@ Eigen::VectorXd random_walk(Eigen::Index n, std::uint64_t seed) {
     return w;
 }
 
-TEST(NoiseIdSanity, LongWhiteAndRandomWalkFmAtNOverFiftyNeverGetAPmSizedInterval) {
-    // 5e5 samples, m = N/50: 50 clusters, so the lag-1 method decides from 50 points, where 2ρ has a
-    // standard error of ≈ 0.28 and a PM verdict (EDF of order N instead of N/m) is a matter of chance.
-    // The EDF the data support is that of the true type; identifying the neighbour type moves it by less
-    // than a factor 2 among the FM types, while a PM type would multiply it by ≳ 50.
+// 5e5 samples of white or random-walk FM at m = n/clusters: over 30 seeds, never a PM type, an EDF below
+// twice the true type's, and the 68.3 % intervals covering the true deviation at their nominal rate.
+void expect_fm_sized_intervals(std::int64_t clusters) {
     constexpr Eigen::Index n = 500000;
-    constexpr std::int64_t m = n / 50;
+    const std::int64_t m = n / clusters;
     const FmType types[] = {{"white FM", 0, white, allan::WhiteNoise{1.0}},
                             {"random-walk FM", -2, random_walk, allan::RandomWalk{1.0}}};
     for (const FmType& type : types) {
@@ -107,6 +105,20 @@ TEST(NoiseIdSanity, LongWhiteAndRandomWalkFmAtNOverFiftyNeverGetAPmSizedInterval
         // Coverage of the 68.3 % intervals over the seeds: binomial, 3 standard deviations below nominal.
         EXPECT_GE(covered, static_cast<int>(seeds * (0.683 - 3.0 * std::sqrt(0.683 * 0.317 / seeds))));
     }
+}
+
+TEST(NoiseIdSanity, LongWhiteAndRandomWalkFmAtNOverFiftyNeverGetAPmSizedInterval) {
+    // 50 clusters: the lag-1 method decides from 50 points, where 2ρ has a standard error of ≈ 0.28 and a
+    // PM verdict (EDF of order N instead of N/m) is a matter of chance. The EDF the data support is that of
+    // the true type; identifying the neighbour type moves it by less than a factor 2 among the FM types,
+    // while a PM type would multiply it by ≳ 50.
+    expect_fm_sized_intervals(50);
+}
+
+TEST(NoiseIdSanity, LongWhiteAndRandomWalkFmAtFifteenClustersNeverGetAPmSizedInterval) {
+    // 15 clusters: too few points for the lag-1 method, so B1 decides, from 15 cluster means; when it
+    // points to PM, R(n) tells the FM data apart.
+    expect_fm_sized_intervals(15);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <map>
+#include <string>
 
 namespace {
 
@@ -88,6 +89,42 @@ TEST(NoiseId, BadClusterSizeThrows) {
     EXPECT_THROW(allan::identify_noise(y, 0), allan::invalid_argument);
     EXPECT_THROW(allan::identify_noise(y, 51), allan::invalid_argument);
     EXPECT_NO_THROW(allan::identify_noise(y, 50));
+}
+
+// The one-pass lag-1 sums (lag1_sums.hpp) against the two-pass centred autocorrelation of the series
+// built point by point, for rate and phase data far from zero, every order and several m.
+TEST(NoiseIdLag1Sums, OnePassSumsGiveTheTwoPassAutocorrelation) {
+    for (DataKind kind : {DataKind::rate, DataKind::phase}) {
+        Eigen::VectorXd data = gaussian_white(20011, 3);
+        for (Eigen::Index k = 1; k < data.size(); ++k) data(k) += 0.3 * data(k - 1);  // some correlation
+        data.array() += 1e6;  // an offset the shifted sums must not lose digits to
+        const auto s = allan::detail::make_phase_series<double>(data, 1.0, kind, allan::GapOptions::strict());
+        for (std::int64_t m : {1, 2, 3, 8, 100, 333}) {
+            allan::detail::MaskedSeries series = allan::detail::series_at(s, m);
+            for (int order = 0; order <= 3; ++order) {
+                SCOPED_TRACE(std::string(allan::to_string(kind)) + ", m = " + std::to_string(m) + ", order " + std::to_string(order));
+                const double two_pass = allan::detail::lag1_autocorrelation(series);
+                const auto sums = allan::detail::lag1_sums(s, {m}, order);
+                ASSERT_EQ(sums[0].n, static_cast<std::int64_t>(series.v.size()));
+                EXPECT_NEAR(allan::detail::lag1_from_sums(sums[0]), two_pass, 1e-9);
+                series = allan::detail::difference(series);
+            }
+        }
+    }
+}
+
+// R(n)'s modified sum without prefix arrays (modified_sum_sliding) against the prefix-sum form, at the
+// large m where the B1 fallback asks for it.
+TEST(NoiseIdLag1Sums, SlidingModifiedSumMatchesThePrefixSumForm) {
+    const Eigen::VectorXd data = gaussian_white(100003, 5);
+    const auto s = allan::detail::make_phase_series<double>(data, 1.0, DataKind::rate, allan::GapOptions::strict());
+    const allan::detail::PrefixSum<double> prefix(s.x.data(), s.points());
+    for (std::int64_t m : {1000, 3333, 20000, 33334}) {
+        const auto exact = allan::detail::sum_modified(s, prefix, m);
+        const auto sliding = allan::detail::modified_sum_sliding(s, m);
+        EXPECT_EQ(sliding.n, exact.n);
+        EXPECT_NEAR(sliding.sum / exact.sum, 1.0, 1e-12) << "m = " << m;
+    }
 }
 
 }  // namespace

@@ -30,8 +30,12 @@
 /// contradicts B1 by showing FM, white FM). With fewer than 5 clusters of m samples: the α of the
 /// largest ladder rung that has 5 ("carried").
 /// α is limited to −2 … 2: steeper noise is reported as −2.
+/// Cost (a curve of a gap-free series): the lag-1 sums of every m come from one chunked, threaded pass over
+/// the phase (detail/lag1_sums.hpp), each order of differencing only for the m that need it; B1 reuses the
+/// kernel's Allan sums, and R(n) runs without prefix arrays, one m per thread (prepare_noise_id).
 
 #include <allan/curve.hpp>
+#include <allan/detail/lag1_sums.hpp>
 #include <allan/detail/phase_series.hpp>
 #include <allan/detail/prefix_sum.hpp>
 #include <allan/detail/term_sums.hpp>
@@ -43,6 +47,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <vector>
@@ -153,9 +158,56 @@ inline double rn_expected_flicker_pm(double m) {
     return mvar / avar;
 }
 
-/// B1 method for too few points: compares the measured ratio with the expected ones; μ = −2 is white or
-/// flicker PM, told apart by R(n).
-/// What the B1 fallback needs beyond the phase series, built on first use and kept for every m.
+/// Σ t_j² of the modified Allan variance at m on a gap-free series without prefix arrays (the R(n) test
+/// needs it at a few large m only): t_j = Σ_{i=j}^{j+m−1} (x_{i+2m} − 2x_{i+m} + x_i) (SP 1065 eq. 15) and
+/// t_{j+1} − t_j = x_{j+3m} − 3x_{j+2m} + 3x_{j+m} − x_j, a sum of increments of t's own size, so the
+/// running sum keeps its digits (its rounding grows as ε√N).
+template <class Acc>
+TermSum<Acc> modified_sum_sliding(const PhaseSeries<Acc>& s, std::int64_t m) {
+    TermSum<Acc> r;
+    const std::int64_t last = s.points() - 3 * m;
+    if (last < 0) return r;
+    const Acc* x = s.x.data();
+    Acc t = (ConstMap<Acc>(x + 2 * m, m) - Acc(2) * ConstMap<Acc>(x + m, m) + ConstMap<Acc>(x, m)).sum();
+    CompensatedSum<Acc> squares;
+    constexpr std::int64_t block = 4096;
+    Eigen::Array<Acc, Eigen::Dynamic, 1> step(block);
+    for (std::int64_t j0 = 0; j0 <= last; j0 += block) {
+        const std::int64_t count = std::min(block, last + 1 - j0);
+        // step_j = t_{j+1} − t_j, needed for j < last only.
+        const std::int64_t steps = std::min(count, last - j0);
+        if (steps > 0)
+            step.head(steps) = ConstMap<Acc>(x + j0 + 3 * m, steps).array() - Acc(3) * ConstMap<Acc>(x + j0 + 2 * m, steps).array() +
+                               Acc(3) * ConstMap<Acc>(x + j0 + m, steps).array() - ConstMap<Acc>(x + j0, steps).array();
+        if (steps < count) step[steps] = 0;  // the last block: t_last has no successor
+        // t over the block by four independent running sums over its quarters (their starts from sums of
+        // the steps before), so the additions overlap instead of waiting on one another.
+        const std::int64_t quarter = count / 4;
+        Acc start[4], sum[4] = {0, 0, 0, 0};
+        start[0] = t;
+        for (int c = 1; c < 4; ++c) start[c] = start[c - 1] + step.segment((c - 1) * quarter, quarter).sum();
+        for (std::int64_t j = 0; j < quarter; ++j) {
+            for (int c = 0; c < 4; ++c) {
+                sum[c] += start[c] * start[c];
+                start[c] += step[c * quarter + j];
+            }
+        }
+        for (std::int64_t j = 4 * quarter; j < count; ++j) {
+            sum[3] += start[3] * start[3];
+            start[3] += step[j];
+        }
+        t = start[3];
+        squares.add((sum[0] + sum[1]) + (sum[2] + sum[3]));
+    }
+    r.sum = squares.value();
+    r.n = last + 1;
+    return r;
+}
+
+/// What the identification reuses across cluster sizes of one curve: the lag-1 sums of a gap-free
+/// series (lag1_sums.hpp), the overlapping Allan sums of the B1 fallback, the prefix sums of its R(n)
+/// test, and the results at the ladder's rungs. Every entry is the same whichever m were asked before,
+/// so α at a τ never depends on the rest of the grid.
 template <class Acc>
 class NoiseIdContext {
 public:
@@ -172,15 +224,112 @@ public:
     }
     void remember(std::int64_t m, int dmax, bool overlapping, const NoiseId& id) { rungs_[key(m, dmax, overlapping)] = id; }
 
+    /// Gap-free series: computes the lag-1 sums of every m of `ms` with enough points, order by order, each
+    /// order only for the m whose previous order left ρ ≥ 0.25 (Riley & Greenhall's stopping rule). The
+    /// `alongside` tasks run on the same threads as the first pass (the R(n) sums of prepare_noise_id).
+    void prepare_lag1(const std::vector<std::int64_t>& ms, int dmax, const std::vector<std::function<void()>>& alongside = {}) {
+        if (s_.has_gaps()) return;
+        std::vector<std::int64_t> need;
+        for (std::int64_t m : ms)
+            if (m >= 1 && decimated_values(s_, m) >= lag1_min_points) need.push_back(m);
+        std::sort(need.begin(), need.end());
+        need.erase(std::unique(need.begin(), need.end()), need.end());
+        for (int order = 0; order <= dmax && (!need.empty() || (order == 0 && !alongside.empty())); ++order) {
+            std::vector<std::int64_t> missing;
+            for (std::int64_t m : need)
+                if (lag1_.find({m, order}) == lag1_.end()) missing.push_back(m);
+            Lag1Pass<Acc> pass(s_, missing, order);
+            const auto side = static_cast<std::int64_t>(order == 0 ? alongside.size() : 0);
+            parallel_for(side + (missing.empty() ? 0 : pass.tasks()), [&](std::int64_t t) {
+                if (t < side)
+                    alongside[static_cast<std::size_t>(t)]();
+                else
+                    pass.run(t - side);
+            });
+            const std::vector<Lag1Sums<Acc>> sums = pass.sums();
+            for (std::size_t j = 0; j < missing.size(); ++j) lag1_[{missing[j], order}] = sums[j];
+            std::vector<std::int64_t> next;
+            for (std::int64_t m : need)
+                if (rho(m, order) >= 0.25) next.push_back(m);
+            need.swap(next);
+        }
+    }
+    /// ρ = r1/(1 + r1) of the order-d series at m, from the prepared sums.
+    double rho(std::int64_t m, int order) const {
+        const double r1 = lag1_from_sums(lag1_.at({m, order}));
+        return r1 / (1.0 + r1);
+    }
+    /// The overlapping Allan sums at m (the B1 fallback), computed once, or given by the caller's kernel.
+    TermSum<Acc> overlapping_avar_terms(std::int64_t m) {
+        const auto it = avar_.find(m);
+        if (it != avar_.end()) return it->second;
+        const TermSum<Acc> t = s_.has_gaps() ? sum_differences(s_, m, 1, 2) : overlapping_sums_all(s_, {m}, 2)[0];
+        avar_[m] = t;
+        return t;
+    }
+    void remember_overlapping_avar(std::int64_t m, const TermSum<Acc>& t) { avar_[m] = t; }
+    /// The modified Allan sums at m (B1's R(n) test), computed once; modified_tasks() prepares several at once.
+    TermSum<Acc> modified_avar_terms(std::int64_t m) {
+        const auto it = mvar_.find(m);
+        if (it != mvar_.end()) return it->second;
+        return mvar_[m] = s_.has_gaps() ? sum_modified(s_, prefix(), m) : modified_sum_sliding(s_, m);
+    }
+    /// Tasks that compute the modified sums of the m of `ms` not yet known, one m each; their results are
+    /// kept by keep_modified() once the tasks have run.
+    std::vector<std::function<void()>> modified_tasks(const std::vector<std::int64_t>& ms) {
+        pending_.clear();
+        for (std::int64_t m : ms)
+            if (!s_.has_gaps() && mvar_.find(m) == mvar_.end() && std::find(pending_.begin(), pending_.end(), m) == pending_.end())
+                pending_.push_back(m);
+        pending_sums_.assign(pending_.size(), TermSum<Acc>());
+        std::vector<std::function<void()>> tasks;
+        for (std::size_t j = 0; j < pending_.size(); ++j)
+            tasks.emplace_back([this, j] { pending_sums_[j] = modified_sum_sliding(s_, pending_[j]); });
+        return tasks;
+    }
+    void keep_modified() {
+        for (std::size_t j = 0; j < pending_.size(); ++j) mvar_[pending_[j]] = pending_sums_[j];
+        pending_.clear();
+    }
+
 private:
     static std::int64_t key(std::int64_t m, int dmax, bool overlapping) { return m * 8 + dmax * 2 + (overlapping ? 1 : 0); }
     const PhaseSeries<Acc>& s_;
     std::unique_ptr<PrefixSum<Acc>> prefix_;
     std::map<std::int64_t, NoiseId> rungs_;
+    std::map<std::pair<std::int64_t, int>, Lag1Sums<Acc>> lag1_;
+    std::map<std::int64_t, TermSum<Acc>> avar_, mvar_;
+    std::vector<std::int64_t> pending_;
+    std::vector<TermSum<Acc>> pending_sums_;
 };
 
+/// Riley & Greenhall 2004 on a gap-free series, from the context's sums: the same rule as lag1_noise_id.
 template <class Acc>
-NoiseId b1_noise_id(NoiseIdContext<Acc>& context, std::int64_t m, bool overlapping) {
+NoiseId lag1_noise_id(NoiseIdContext<Acc>& context, std::int64_t m, int dmax) {
+    context.prepare_lag1({m}, dmax);
+    for (int d = 0;; ++d) {
+        const double rho = context.rho(m, d);
+        if (rho < 0.25 || d >= dmax) {
+            NoiseId id;
+            id.alpha = clamp_alpha(static_cast<int>(-std::nearbyint(2.0 * rho)) - 2 * d +
+                                   (context.series().kind == DataKind::phase ? 2 : 0));
+            id.method = NoiseIdMethod::lag1_acf;
+            id.differences = d;
+            id.rho = rho;
+            return id;
+        }
+    }
+}
+
+/// B1 method for too few points: compares the measured ratio with the expected ones; μ = −2 is white or
+/// flicker PM, told apart by R(n).
+/// No B1 verdict: too few usable clusters or no Allan variance.
+inline constexpr int b1_undecided = 99;
+
+/// Barnes' B1 ratio at m and the exponent μ of σ²(τ) ∝ τ^μ it points to (1, 0, −1 or −2; b1_undecided);
+/// `adev_terms` receives the Allan sums it used.
+template <class Acc>
+int b1_mu(NoiseIdContext<Acc>& context, std::int64_t m, bool overlapping, TermSum<Acc>& adev_terms) {
     const PhaseSeries<Acc>& s = context.series();
     // Cluster averages (in x units per cluster) for the standard variance; AVAR of the same clusters.
     const std::int64_t clusters = (s.points() - 1) / m;
@@ -193,10 +342,8 @@ NoiseId b1_noise_id(NoiseIdContext<Acc>& context, std::int64_t m, bool overlappi
     }
     // Stable32 takes the non-overlapping Allan variance for ADEV and the overlapping one for every other
     // statistic: any other choice changes α at the largest τ of the GPS 1PPS or the TIC set.
-    const TermSum<Acc> adev_terms = sum_differences(s, m, overlapping ? 1 : m, 2);
-    NoiseId id;
-    id.method = NoiseIdMethod::b1_ratio;
-    if (y.size() < 2 || adev_terms.n == 0 || !(adev_terms.sum > 0)) return id;  // nothing to tell: white FM
+    adev_terms = overlapping ? context.overlapping_avar_terms(m) : sum_differences(s, m, m, 2);
+    if (y.size() < 2 || adev_terms.n == 0 || !(adev_terms.sum > 0)) return b1_undecided;
     double mean = 0;
     for (double v : y) mean += v;
     mean /= static_cast<double>(y.size());
@@ -209,19 +356,24 @@ NoiseId b1_noise_id(NoiseIdContext<Acc>& context, std::int64_t m, bool overlappi
 
     // μ = 1 (α −2), 0 (α −1), −1 (α 0), −2 (α 1 or 2); B1 grows with μ; boundaries at geometric means.
     const int mus[] = {1, 0, -1, -2};
-    int mu = -2;
-    for (int i = 0; i < 3; ++i) {
-        if (b1 > std::sqrt(b1_expected(n, mus[i]) * b1_expected(n, mus[i + 1]))) {
-            mu = mus[i];
-            break;
-        }
-    }
+    for (int i = 0; i < 3; ++i)
+        if (b1 > std::sqrt(b1_expected(n, mus[i]) * b1_expected(n, mus[i + 1]))) return mus[i];
+    return -2;
+}
+
+template <class Acc>
+NoiseId b1_noise_id(NoiseIdContext<Acc>& context, std::int64_t m, bool overlapping) {
+    TermSum<Acc> adev_terms;
+    const int mu = b1_mu(context, m, overlapping, adev_terms);
+    NoiseId id;
+    id.method = NoiseIdMethod::b1_ratio;
+    if (mu == b1_undecided) return id;  // nothing to tell: white FM
     if (mu > -2) {
         id.alpha = -mu - 1;
         return id;
     }
     // White or flicker PM: R(n) = MVAR/AVAR at this m, boundary at the geometric mean.
-    const TermSum<Acc> mo = sum_modified(s, context.prefix(), m);
+    const TermSum<Acc> mo = context.modified_avar_terms(m);
     if (mo.n == 0) {
         id.alpha = 2;
         return id;
@@ -259,9 +411,10 @@ template <class Acc>
 NoiseId identify_noise(NoiseIdContext<Acc>& context, std::int64_t m, int dmax, bool overlapping) {
     const PhaseSeries<Acc>& s = context.series();
     const std::int64_t clusters = (s.points() - 1) / m;
-    MaskedSeries x = series_at(s, m);
-    if (x.valid() >= lag1_min_points) {
-        NoiseId id = lag1_noise_id(std::move(x), s.kind == DataKind::phase, dmax);
+    const bool gap_free_lag1 = !s.has_gaps() && decimated_values(s, m) >= lag1_min_points;
+    MaskedSeries x = s.has_gaps() ? series_at(s, m) : MaskedSeries();
+    if (gap_free_lag1 || x.valid() >= lag1_min_points) {
+        NoiseId id = gap_free_lag1 ? lag1_noise_id(context, m, dmax) : lag1_noise_id(std::move(x), s.kind == DataKind::phase, dmax);
         if (id.alpha >= 1 && m > 1) {
             // The FM floor (file comment): PM after FM on the ladder keeps the FM type.
             const NoiseId below = identify_rung(context, rung_below(m), dmax, overlapping);
@@ -280,6 +433,23 @@ NoiseId identify_noise(NoiseIdContext<Acc>& context, std::int64_t m, int dmax, b
     NoiseId id = identify_rung(context, rung, dmax, overlapping);
     id.method = NoiseIdMethod::carried;
     return id;
+}
+
+/// Before the points of a curve: the lag-1 sums of every m in one pass, and the modified sums of the m
+/// whose B1 ratio points to PM (R(n) decides there), one m per thread. Gap-free series only; what it
+/// computes is what identify_noise would compute at each m, so results do not change.
+template <class Acc>
+void prepare_noise_id(NoiseIdContext<Acc>& context, const std::vector<std::int64_t>& ms, int dmax, bool overlapping) {
+    const PhaseSeries<Acc>& s = context.series();
+    if (s.has_gaps()) return;
+    std::vector<std::int64_t> pm;
+    for (std::int64_t m : ms) {
+        if (m < 1 || decimated_values(s, m) >= lag1_min_points || (s.points() - 1) / m < b1_min_clusters) continue;
+        TermSum<Acc> adev_terms;
+        if (b1_mu(context, m, overlapping, adev_terms) == -2) pm.push_back(m);
+    }
+    context.prepare_lag1(ms, dmax, context.modified_tasks(pm));
+    context.keep_modified();
 }
 
 }  // namespace detail

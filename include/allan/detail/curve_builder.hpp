@@ -13,6 +13,7 @@
 #include <allan/edf.hpp>
 #include <allan/error.hpp>
 #include <allan/noise_id.hpp>
+#include <allan/parallel.hpp>
 #include <allan/scalar_traits.hpp>
 #include <allan/tau_grid.hpp>
 
@@ -142,7 +143,18 @@ BasicCurve<Scalar> statistic_curve(Statistic stat, const Eigen::DenseBase<Derive
     PhaseSeries<Acc> reflected;
     if (stat == Statistic::totdev) reflected = reflect_both_ends(s);
     NoiseIdContext<Acc> noise_context(s);
+    if ((intervals.compute || corrects) && !intervals.alpha_given) {
+        // The kernel's overlapping Allan sums serve the B1 fallback; the lag-1 sums of every m in one pass.
+        if (all_at_once && stat == Statistic::oadev)
+            for (std::size_t j = 0; j < ms.size(); ++j) noise_context.remember_overlapping_avar(ms[j], overlapping[j]);
+        prepare_noise_id(noise_context, ms, hadamard_family(stat) ? 3 : 2, stat != Statistic::adev);
+    }
 
+    struct PendingInterval {
+        Acc var;                  // the point's variance, as attach_interval takes it
+        std::int64_t edf_points;  // the phase points its EDF counts
+    };
+    std::vector<PendingInterval> pending;
     for (std::size_t j = 0; j < ms.size(); ++j) {
         const std::int64_t m = ms[j];
         TermSum<Acc> t;
@@ -204,17 +216,23 @@ BasicCurve<Scalar> statistic_curve(Statistic stat, const Eigen::DenseBase<Derive
             var /= static_cast<Acc>(factor);
         }
         p.avar = static_cast<Scalar>(var);
-        if (intervals.compute) {
-            // A sum of n squared Gaussian terms has EDF (Σλ)²/Σλ² <= n (λ the eigenvalues of their covariance,
-            // Cauchy–Schwarz): no noise type can give the interval more degrees of freedom than squares summed.
-            const double edf = std::min(edf_of(stat, p.alpha, m, edf_points(stat, s, t, m)), squared_terms(stat, t.n, m));
-            attach_interval(p, var, edf, intervals.confidence);
-        }
+        if (intervals.compute) pending.push_back({var, edf_points(stat, s, t, m)});
         curve.points.push_back(p);
     }
     if (curve.points.empty())
         throw_invalid_argument("no cluster size of the grid '" + grid.to_string() + "' has a valid " + to_string(stat) +
                                " term");
+    if (intervals.compute) {
+        // The EDF and the chi-square bounds of each point, pure functions of the point: on every thread.
+        parallel_for(static_cast<std::int64_t>(curve.points.size()), [&](std::int64_t k) {
+            BasicCurvePoint<Scalar>& p = curve.points[static_cast<std::size_t>(k)];
+            const PendingInterval& w = pending[static_cast<std::size_t>(k)];
+            // A sum of n squared Gaussian terms has EDF (Σλ)²/Σλ² <= n (λ the eigenvalues of their covariance,
+            // Cauchy–Schwarz): no noise type can give the interval more degrees of freedom than squares summed.
+            const double edf = std::min(edf_of(stat, p.alpha, p.m, w.edf_points), squared_terms(stat, p.n, p.m));
+            attach_interval(p, w.var, edf, intervals.confidence);
+        }, 64);
+    }
     return curve;
 }
 
