@@ -160,4 +160,23 @@ TEST(Resolution, AQuantisedSeriesMakesTheAutomaticFitTryQuantization) {
     EXPECT_TRUE(tried_quant(allan::fit_auto(curve, options)));
 }
 
+// The levels found without sorting (buckets of half the merge distance) are exactly those of the sorted
+// rule, for continuous, quantised-with-jitter and long-constant series, each dense enough for buckets.
+TEST(Resolution, BucketedLevelsEqualTheSortedRule) {
+    const Eigen::VectorXd noise = allan::test::gaussian_white(400000, 11);
+    Eigen::VectorXd rounded = (noise * 10).array().round() / 10;
+    rounded += 1e-11 * allan::test::gaussian_white(400000, 12);
+    Eigen::VectorXd stretches = noise;
+    for (Eigen::Index i = 0; i < stretches.size(); ++i) stretches(i) = std::floor(noise(i / 50) * 300) / 300;
+    for (const Eigen::VectorXd* x : std::vector<const Eigen::VectorXd*>{&noise, &rounded, &stretches}) {
+        const double low = x->minCoeff(), high = x->maxCoeff();
+        const double merge = 1e-3 * (high - low);
+        const std::vector<double> bucketed = allan::detail::resolution::bucketed_levels(*x, x->size(), low, high, merge);
+        ASSERT_FALSE(bucketed.empty());
+        std::vector<double> sorted(x->data(), x->data() + x->size());
+        std::sort(sorted.begin(), sorted.end());
+        EXPECT_EQ(bucketed, allan::detail::resolution::levels(sorted, merge));
+    }
+}
+
 }  // namespace

@@ -46,16 +46,6 @@ constexpr double lattice_tolerance = 5e-3;     ///< of the step: how near a whol
 constexpr double significant_fraction = 0.05;  ///< of the sd: the smallest step reported
 constexpr std::int64_t min_samples = 10;       ///< fewer finite values say nothing
 
-/// The sample standard deviation of `v` (two passes: no cancellation under a large offset).
-inline double standard_deviation(const std::vector<double>& v) {
-    double mean = 0;
-    for (double x : v) mean += x;
-    mean /= static_cast<double>(v.size());
-    double ss = 0;
-    for (double x : v) ss += (x - mean) * (x - mean);
-    return std::sqrt(ss / static_cast<double>(v.size() - 1));
-}
-
 /// The first value of each level of the sorted values `v`, neighbours within `merge` joined.
 inline std::vector<double> levels(const std::vector<double>& v, double merge) {
     std::vector<double> out{v.front()};
@@ -80,32 +70,81 @@ inline double lattice_step(const std::vector<double>& level, double jitter) {
     return q;
 }
 
+
+/// The levels of the finite values of x without sorting them (rule 1), when that is cheap: buckets of
+/// half the merge distance keep each one's smallest and largest value; no level can break inside a
+/// bucket, so joining neighbouring buckets whose gap is at most `merge` gives the sorted rule's levels
+/// exactly. Empty when the buckets would outnumber half the samples (the caller sorts instead).
+template <class Derived>
+std::vector<double> bucketed_levels(const Eigen::DenseBase<Derived>& x, std::int64_t samples, double low, double high,
+                                    double merge) {
+    const double width = merge / 2;
+    const double span = (high - low) / width;
+    if (!(span < static_cast<double>(samples) / 2)) return {};
+    const auto buckets = static_cast<std::size_t>(span) + 1;
+    std::vector<double> smallest(buckets, std::numeric_limits<double>::infinity());
+    std::vector<double> largest(buckets, -std::numeric_limits<double>::infinity());
+    for (Eigen::Index i = 0; i < x.size(); ++i) {
+        const auto value = static_cast<double>(x.derived().coeff(i));
+        if (!std::isfinite(value)) continue;
+        const std::size_t b = std::min(buckets - 1, static_cast<std::size_t>((value - low) / width));
+        smallest[b] = std::min(smallest[b], value);
+        largest[b] = std::max(largest[b], value);
+    }
+    std::vector<double> level;
+    double previous = 0;
+    for (std::size_t b = 0; b < buckets; ++b) {
+        if (!(smallest[b] <= largest[b])) continue;  // empty
+        if (level.empty() || smallest[b] - previous > merge) level.push_back(smallest[b]);
+        previous = largest[b];
+    }
+    return level;
+}
+
 }  // namespace detail::resolution
 
-/// The quantum of a series (the rule in this file's comment); NaN values are ignored.
+/// The quantum of a series (the rule in this file's comment); NaN values are ignored. O(N) passes, plus a
+/// sort only when the values spread over more than N/2 merge distances.
 /// @param x  the samples, in any unit u. @return the step in u, or quantum 0 when there is none.
 template <class Derived>
 Resolution detect_resolution(const Eigen::DenseBase<Derived>& x) {
     namespace dr = detail::resolution;
     using Scalar = typename Derived::Scalar;
     Resolution r;
-    std::vector<double> v;
-    v.reserve(static_cast<std::size_t>(x.size()));
-    double largest = 0;
+    // Two passes over the finite values: count, mean, extremes; then the sum of squares about the mean.
+    double sum = 0, low = std::numeric_limits<double>::infinity(), high = -low;
     for (Eigen::Index i = 0; i < x.size(); ++i) {
         const auto value = static_cast<double>(x.derived().coeff(i));
         if (!std::isfinite(value)) continue;
-        v.push_back(value);
-        largest = std::max(largest, std::abs(value));
+        ++r.samples;
+        sum += value;
+        low = std::min(low, value);
+        high = std::max(high, value);
     }
-    r.samples = static_cast<std::int64_t>(v.size());
     if (r.samples < dr::min_samples) return r;
-    const double sd = dr::standard_deviation(v);
+    const double mean = sum / static_cast<double>(r.samples);
+    double squares = 0;
+    for (Eigen::Index i = 0; i < x.size(); ++i) {
+        const auto value = static_cast<double>(x.derived().coeff(i));
+        if (std::isfinite(value)) squares += (value - mean) * (value - mean);
+    }
+    const double sd = std::sqrt(squares / static_cast<double>(r.samples - 1));
     if (!(sd > 0) || !std::isfinite(sd)) return r;  // constant (or overflowing): no step to speak of
-    std::sort(v.begin(), v.end());
     // A value's own rounding: a few ulps of the largest magnitude, in the data's scalar type.
+    const double largest = std::max(std::abs(low), std::abs(high));
     const double jitter = 16 * static_cast<double>(std::numeric_limits<Scalar>::epsilon()) * largest;
-    const std::vector<double> level = dr::levels(v, std::max(dr::merge_fraction * sd, jitter));
+    const double merge = std::max(dr::merge_fraction * sd, jitter);
+    std::vector<double> level = dr::bucketed_levels(x, r.samples, low, high, merge);
+    if (level.empty()) {
+        std::vector<double> v;
+        v.reserve(static_cast<std::size_t>(r.samples));
+        for (Eigen::Index i = 0; i < x.size(); ++i) {
+            const auto value = static_cast<double>(x.derived().coeff(i));
+            if (std::isfinite(value)) v.push_back(value);
+        }
+        std::sort(v.begin(), v.end());
+        level = dr::levels(v, merge);
+    }
     r.levels = static_cast<std::int64_t>(level.size());
     if (level.size() < 2) return r;
     const double q = level.size() == 2 ? level[1] - level[0] : dr::lattice_step(level, jitter);
