@@ -2,6 +2,7 @@
 
 #include <allan/error.hpp>
 #include <allan/io/text_series.hpp>
+#include <allan/parallel.hpp>
 
 #include "support/reference.hpp"
 #include "support/scratch.hpp"
@@ -11,6 +12,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <string>
 
@@ -195,6 +197,76 @@ TEST(TextSeries, DashIsStandardInputInMessages) {
     } catch (const allan::parse_error& e) {
         EXPECT_EQ(std::string(e.what()).rfind("standard input:1:1: not a number", 0), 0u) << e.what();
     }
+}
+
+// --- large inputs: the reader's 1 MiB blocks and 16 MiB reads -------------------------------------------
+
+// Line k of a long file: a value with 17 significant digits, padded by `width` (0: none) to a fixed length.
+std::string long_line(std::int64_t k, std::size_t width, const char* end) {
+    char number[40];
+    std::snprintf(number, sizeof number, "%.17g", std::sin(0.37 * static_cast<double>(k)) * std::pow(10.0, static_cast<double>(k % 13) - 6));
+    std::string line = number;
+    if (width > 0) line = std::string(width - line.size() - std::strlen(end), ' ') + line;
+    return line + end;
+}
+
+double long_value(std::int64_t k) { return std::sin(0.37 * static_cast<double>(k)) * std::pow(10.0, static_cast<double>(k % 13) - 6); }
+
+// A file of `lines` lines, read by read_text_series on 1 and 3 threads, each value equal to the one written.
+void expect_long_file_reads_back(std::int64_t lines, std::size_t width, const char* end) {
+    std::string text;
+    for (std::int64_t k = 0; k < lines; ++k) text += long_line(k, width, end);
+    const std::string path = allan::test::scratch_path("long.txt");
+    std::ofstream(path, std::ios::binary) << text;
+    for (unsigned threads : {1u, 3u}) {
+        const allan::ScopedThreads scope(threads);
+        const auto t = read_text_series(path);
+        ASSERT_EQ(t.rows, lines) << end;
+        for (std::int64_t k = 0; k < lines; ++k)
+            if (t.values[0](k) != long_value(k)) {
+                ADD_FAILURE() << "line " << k + 1 << ": " << t.values[0](k) << " != " << long_value(k);
+                break;
+            }
+        EXPECT_FALSE(t.maybe_solution);
+    }
+    std::remove(path.c_str());
+}
+
+TEST(TextSeries, LongFilesAcrossBlockAndReadBoundaries) {
+    // 17 MiB and more: lines split by the 16 MiB read and by 1 MiB blocks; lines of varying length (LF).
+    expect_long_file_reads_back(800000, 0, "\n");
+    // Lines of 97 bytes ending in CRLF: 16 MiB + 1 = 97 · 172961, so the first read ends between a CR and its LF.
+    expect_long_file_reads_back(180000, 97, "\r\n");
+    // Lines of 64 bytes ending in a CR alone: the first read ends on a CR, which ends a line.
+    expect_long_file_reads_back(280000, 64, "\r");
+}
+
+TEST(TextSeries, ErrorsPastTheFirstBlockNameTheirLineOnEveryThreadCount) {
+    std::string text;
+    for (std::int64_t k = 0; k < 900000; ++k) text += k == 812345 ? "abc\n" : long_line(k, 0, "\n");
+    const std::string path = allan::test::scratch_path("bad_long.txt");
+    std::ofstream(path, std::ios::binary) << text;
+    for (unsigned threads : {1u, 2u, 4u}) {
+        const allan::ScopedThreads scope(threads);
+        try {
+            read_text_series(path, {1});
+            ADD_FAILURE() << "no error";
+        } catch (const allan::parse_error& e) {
+            EXPECT_EQ(std::string(e.what()), path + ":812346:1: not a number: 'abc'") << e.what();
+        }
+        EXPECT_EQ(error_of(text, {}, {2}).rfind("in.txt:1:", 0), 0u);  // the first row lacks column 2
+        // A NUL byte anywhere is named first, even after a bad row.
+        std::string nul = text;
+        nul[nul.size() - 3] = '\0';
+        EXPECT_EQ(error_of(nul), "in.txt: binary data at line 900000 (a NUL byte): not a text series");
+    }
+    std::remove(path.c_str());
+}
+
+TEST(TextSeries, SolutionLikeTextIsFlaggedForTheCallerThatTellsThemApart) {
+    EXPECT_FALSE(parse_text_series("1\n# plain comment 2.5\n2\n", "s").maybe_solution);
+    EXPECT_TRUE(parse_text_series("% GPST x-ecef(m)\n1\n", "s").maybe_solution);
+    EXPECT_TRUE(parse_text_series("$GPGGA,1,2\n", "s", {2}).maybe_solution);
 }
 
 }  // namespace

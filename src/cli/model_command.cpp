@@ -5,20 +5,24 @@
 #include "output_file.hpp"
 
 #include <allan/error.hpp>
+#include <allan/io/binary_series.hpp>
 #include <allan/model_spec.hpp>
 #include <allan/models.hpp>
+#include <allan/parallel.hpp>
 #include <allan/simulate.hpp>
 #include <allan/tau_grid.hpp>
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <variant>
 #include <vector>
 
@@ -96,6 +100,7 @@ struct SimulateOptions {
     std::int64_t count = 0;
     std::uint64_t seed = 0;
     std::string output;
+    std::string format;  // text, f64, f32, npy; empty: from the --output extension, else text
 };
 
 // Refuses a --n below 1 or beyond what this machine's memory holds, before anything is allocated.
@@ -108,28 +113,54 @@ void check_count(const Model& model, std::int64_t count) {
                                " GB, more than this machine's " + detail::models::number(std::floor(memory / 1e9)) + " GB of memory");
 }
 
+// Values [first, last) of y as text, one per line with 17 significant digits: std::to_chars with
+// precision 17 is printf's %.17g (C++17 [charconv.to.chars]), without its locale and format parsing.
+void append_text(std::string& out, const Eigen::VectorXd& y, Eigen::Index first, Eigen::Index last) {
+    constexpr std::size_t widest = 26;  // "-1.2345678901234567e-308\n"
+    out.resize(static_cast<std::size_t>(last - first) * widest);
+    char* p = out.data();
+    for (Eigen::Index k = first; k < last; ++k) {
+        p = std::to_chars(p, p + widest, y(k), std::chars_format::general, 17).ptr;
+        *p++ = '\n';
+    }
+    out.resize(static_cast<std::size_t>(p - out.data()));
+}
+
 void run_simulate(const SimulateOptions& o) {
     const Model model = parse_model(o.spec);
+    const io::SeriesFormat format = o.format.empty() ? (o.output.empty() ? io::SeriesFormat::text : io::format_from_extension(o.output))
+                                                     : io::parse_series_format(o.format);
     check_count(model, o.count);
     const Eigen::VectorXd y = simulate(model, o.tau0, o.count, o.seed);
     // A file is written through a temporary one beside it, renamed once complete (output_file.hpp).
     std::optional<OutputFile> file;
     if (!o.output.empty()) file.emplace(o.output);
-    std::string chunk;
-    const auto flush = [&] {
+    const auto write = [&](std::string_view bytes) {
         if (file)
-            file->write(chunk);
+            file->write(bytes);
         else
-            std::cout << chunk;
-        chunk.clear();
+            std::cout.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
     };
-    char line[40];
-    for (Eigen::Index k = 0; k < y.size(); ++k) {
-        std::snprintf(line, sizeof line, "%.17g\n", y(k));
-        chunk += line;
-        if (chunk.size() > (1 << 16)) flush();
+    // Blocks of a fixed size, formatted a wave at a time on the library's threads and written in order.
+    constexpr Eigen::Index block = 1 << 16;
+    constexpr std::int64_t wave = 32;
+    std::vector<std::string> chunks(wave);
+    if (format == io::SeriesFormat::npy) write(io::npy_header(y.size(), io::SeriesFormat::f64));
+    for (Eigen::Index at = 0; at < y.size(); at += block * wave) {
+        const std::int64_t blocks = std::min<std::int64_t>(wave, (y.size() - at + block - 1) / block);
+        allan::detail::parallel_for(blocks, [&](std::int64_t b) {
+            const Eigen::Index first = at + b * block, last = std::min(y.size(), first + block);
+            std::string& chunk = chunks[static_cast<std::size_t>(b)];
+            if (format == io::SeriesFormat::text) {
+                append_text(chunk, y, first, last);
+            } else {
+                chunk.clear();
+                io::append_binary_values(chunk, y.data() + first, static_cast<std::size_t>(last - first),
+                                         format == io::SeriesFormat::f32 ? io::SeriesFormat::f32 : io::SeriesFormat::f64);
+            }
+        });
+        for (std::int64_t b = 0; b < blocks; ++b) write(chunks[static_cast<std::size_t>(b)]);
     }
-    flush();
     if (file) {
         file->commit();
         return;
@@ -160,6 +191,10 @@ void add_simulate_command(CLI::App& app) {
     cmd->add_option("--n", o->count, "number of samples")->required();
     cmd->add_option("--seed", o->seed, "seed of the random streams (the same seed gives the same series)")->required();
     cmd->add_option("--output", o->output, "file to write (default: standard output)");
+    cmd->add_option("--format", o->format,
+                    "text (one value per line, 17 significant digits), f64 or f32 (raw little-endian values) or npy "
+                    "(NumPy float64); default: from the --output extension (.f64, .f32, .npy), else text")
+        ->check(CLI::IsMember({"text", "f64", "f32", "npy"}));
     cmd->callback([o] { run_simulate(*o); });
 }
 

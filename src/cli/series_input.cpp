@@ -1,6 +1,7 @@
 #include "series_input.hpp"
 
 #include <allan/error.hpp>
+#include <allan/io/binary_series.hpp>
 #include <allan/io/file_text.hpp>
 #include <allan/io/solution_reader.hpp>
 #include <allan/io/text_series.hpp>
@@ -55,7 +56,10 @@ WindowReport window_text_series(const SeriesRequest& r, std::vector<NamedSeries>
                                std::to_string(n) + " samples (sample k at k·tau0, tau0 " + seconds(r.tau0) +
                                " s: the series spans " + seconds(static_cast<double>(std::max<Eigen::Index>(n - 1, 0)) * r.tau0) +
                                " s): at least 2 are needed");
-    for (NamedSeries& s : series) s.values = Eigen::VectorXd(s.values.segment(first, end - first));
+    for (NamedSeries& s : series) {  // in place: no second copy of a long series
+        if (first > 0) std::copy(s.values.data() + first, s.values.data() + end, s.values.data());
+        s.values.conservativeResize(end - first);
+    }
     WindowReport report;
     report.window = w;
     report.start = static_cast<double>(first) * r.tau0;
@@ -143,9 +147,42 @@ std::string resolution_text(const std::string& name, const Resolution& r, const 
 
 nlohmann::json resolution_json(const Resolution& r) { return r.detected() ? nlohmann::json(r.quantum) : nlohmann::json(nullptr); }
 
-LoadedSeries load_series(const SeriesRequest& r) {
+void add_series_format_option(CLI::App& cmd, std::string& format) {
+    cmd.add_option("--format", format,
+                   "how the input series is written: text, f64 or f32 (raw little-endian values) or npy (NumPy .npy, "
+                   "1-D or 2-D: columns as for text); default: from the extension (.f64, .f32, .npy), else text")
+        ->check(CLI::IsMember({"text", "f64", "f32", "npy"}));
+}
+
+LoadedSeries load_series(const SeriesRequest& r, const std::string& format_name) {
     LoadedSeries out;
     const io::TimeWindow window = r.window.window();  // a bad window fails before the file is read
+    const std::vector<int> columns = r.columns.empty() ? std::vector<int>{1} : r.columns;
+    const io::SeriesFormat format = format_name.empty() ? io::format_from_extension(r.input) : io::parse_series_format(format_name);
+    const auto take = [&](std::vector<Eigen::VectorXd>& values) {
+        out.tau0 = r.tau0;
+        for (std::size_t j = 0; j < columns.size(); ++j) out.series.push_back({std::to_string(columns[j]), std::move(values[j])});
+        if (r.window.given()) out.window = window_text_series(r, out.series);
+    };
+    if (format != io::SeriesFormat::text) {
+        if (r.text_format.decimal_comma) throw invalid_argument("--decimal-comma is for a text series, not a ." + std::string(io::to_string(format)) + " file");
+        io::BinarySeries data = io::read_binary_series(r.input, format, columns);
+        take(data.values);
+        return out;
+    }
+    // A file is read as a series in blocks first (no copy of its text); the whole text only when that fails
+    // or when the file may be a solution file, which is then recognised and read as before.
+    if (r.input != "-") {
+        std::optional<io::TextSeries> data;
+        try {
+            data = io::read_text_series(r.input, columns, r.text_format);
+        } catch (const parse_error&) {
+        }
+        if (data && !data->maybe_solution) {
+            take(data->values);
+            return out;
+        }
+    }
     const std::string text = io::read_file_text(r.input);  // once: detection, then the solution or text parser
     if (const std::optional<io::SolutionFile> file = io::parse_solution_if_recognised(text, r.input)) {
         if (r.columns_given || r.kind_given)
@@ -162,11 +199,8 @@ LoadedSeries load_series(const SeriesRequest& r) {
         out.notes = convergence_notes(out.series, out.tau0, window.skip);
         return out;
     }
-    const std::vector<int> columns = r.columns.empty() ? std::vector<int>{1} : r.columns;
-    const io::TextSeries data = io::parse_text_series(text, r.input, columns, r.text_format);
-    out.tau0 = r.tau0;
-    for (std::size_t j = 0; j < columns.size(); ++j) out.series.push_back({std::to_string(columns[j]), data.values[j]});
-    if (r.window.given()) out.window = window_text_series(r, out.series);
+    io::TextSeries data = io::parse_text_series(text, r.input, columns, r.text_format);
+    take(data.values);
     return out;
 }
 

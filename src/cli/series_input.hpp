@@ -84,6 +84,9 @@ struct SeriesRequest {
     io::TextFormat text_format;  ///< how a text series writes its numbers (--decimal-comma)
 };
 
+/// Registers --format text|f64|f32|npy (the input series' format; default from the extension) on `cmd`.
+void add_series_format_option(CLI::App& cmd, std::string& format);
+
 struct LoadedSeries {
     std::vector<NamedSeries> series;
     double tau0 = 1.0;        ///< the request's, or the solution file's epoch interval
@@ -94,7 +97,10 @@ struct LoadedSeries {
 
 /// Throws allan::error with the file named for what cannot be read or does not fit the request, and for
 /// a window that leaves fewer than 2 samples. A solution's window applies to its epochs before gridding
-/// and before the mean reference; a text series' sample k lies at k·tau0.
-LoadedSeries load_series(const SeriesRequest& request);
+/// and before the mean reference; a text series' sample k lies at k·tau0. A .f64, .f32 or .npy file (or
+/// `format` (--format: text, f64, f32 or npy; empty: from the extension) is read as binary
+/// (binary_series.hpp); a text file is read in blocks (text_series.hpp), its whole text only when it may be
+/// a solution file.
+LoadedSeries load_series(const SeriesRequest& request, const std::string& format = "");
 
 }  // namespace allan::cli

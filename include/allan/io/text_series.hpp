@@ -15,6 +15,12 @@
 /// Values are refused when they cannot be analysed in double precision: infinities, and |v| above
 /// √DBL_MAX ≈ 1.34e154, whose squares (every variance) overflow. Binary input (a NUL byte, or more than
 /// 10 % of the first 64 KiB outside text) is refused as such without echoing its bytes.
+///
+/// Speed and memory: a file is read 16 MiB at a time (read(2), or zlib for .gz and standard input) and
+/// parsed with std::from_chars in 1 MiB blocks cut after a line end, on allan::threads() threads; nothing is
+/// held per line, and the values go straight into their vectors (a plain file's size bounds the rows, so
+/// they are reserved once). Results and errors do not depend on the thread count; an error is the first of
+/// the input in this order: a NUL byte, a binary start, the first bad row.
 
 #include <Eigen/Core>
 
@@ -30,6 +36,10 @@ struct TextSeries {
     std::vector<int> columns;               ///< the 1-based column numbers read
     std::vector<Eigen::VectorXd> values;    ///< values[j] holds column columns[j], one entry per data row
     std::int64_t rows = 0;                  ///< data rows read
+    /// A line (in a comment, or in a column not read) holds text a solution-file detector looks for ('$',
+    /// '(', "Reference position", a UBX sync byte): a caller that tells solution files from series
+    /// (solution_reader.hpp's looks_like_solution) checks the whole text of such a file first.
+    bool maybe_solution = false;
 };
 
 /// How the numbers of a text series are written.
