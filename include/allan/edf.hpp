@@ -257,6 +257,107 @@ inline double edf_greenhall(int alpha, int d, std::int64_t m, std::int64_t n_pha
     return 1.0 / inv_edf;
 }
 
+/// Equivalent degrees of freedom of an unmodified Allan- or Hadamard-family variance whose terms are taken
+/// at every `stride`-th position: i = 0, s, 2s, … (1 <= s <= m, s dividing m), as OnlineAllan sums them
+/// above its exact limit. Stride 1 is the overlapping estimator and stride m the non-overlapping one, and
+/// for those two this returns exactly what edf_greenhall(alpha, d, m, n_phase, true/false, false) returns.
+///
+/// Why this is Greenhall & Riley (2003)'s algorithm with S = m/s (their "stride factor", S = m for stride
+/// 1 and S = 1 for stride m) and M = 1 + ⌊(N_x − L)/s⌋ terms, L = 1 + d·m: the estimate is the mean of M
+/// terms z_i = Δ^d_m x at i = 0, s, 2s, …, samples of one stationary Gaussian process z(t) at spacing
+/// s·τ0 = τ/S. The estimate v = (1/M) Σ z_i² has E v = R_z(0) and Var v = (2/M²) Σ_{j,k} R_z((j − k)τ/S)², so
+/// 1/edf = Var v/(2(E v)²) = (1/M) Σ_{|j|<M} (1 − |j|/M) ρ_z(j/S)², where ρ_z(t) = sz(t)/sz(0) depends on
+/// the lag t in units of τ only (eqs. 7–9, F = m): that is BasicSum(J, M, S, F)/(M sz(0)²) of eq. (10) with the same J = min(M,
+/// (d+1)S) cut-off (ρ_z vanishes beyond d+1 τ for F = m), and the large-M limits (1/r)(a0 − a1/r) of Table 2
+/// with r = M/S, whose derivation is in the ratio r alone. White PM (Case 4): terms correlate only at lags
+/// k·m = k·S positions, ρ_k = C(2d, d−k)/C(2d, d), the number of pairs at that lag being M − kS, so
+/// 1/edf = (1/M)(1 + 2 Σ_{k<K} (1 − k/r) ρ_k²), K = ⌈r⌉: the same expression in r as the two known cases.
+///
+/// @param alpha    noise exponent of S_y ∝ f^alpha, −2 … 2 (as edf_greenhall).
+/// @param d        2 (Allan family) or 3 (Hadamard family).
+/// @param m        cluster size, >= 1.
+/// @param n_phase  number of phase points N_x (rate data of N samples: N + 1), at least 1 + d·m.
+/// @param stride   spacing of the terms in samples, 1 <= stride <= m, dividing m.
+/// @return the EDF (dimensionless).
+/// @throws allan::invalid_argument for the arguments edf_greenhall refuses and a stride that does not divide m.
+inline double edf_greenhall_strided(int alpha, int d, std::int64_t m, std::int64_t n_phase, std::int64_t stride) {
+    namespace gh = detail::greenhall;
+    if (alpha < -2 || alpha > 2)
+        detail::throw_invalid_argument("edf_greenhall_strided: alpha = " + std::to_string(alpha) +
+                                       " is not a power-law exponent in [-2, 2] (2 white PM ... -2 random-walk FM)");
+    if (d != 2 && d != 3)
+        detail::throw_invalid_argument("edf_greenhall_strided: d = " + std::to_string(d) +
+                                       " must be 2 (Allan family) or 3 (Hadamard family)");
+    if (m < 1) detail::throw_invalid_argument("edf_greenhall_strided: cluster size m = " + std::to_string(m) + " must be >= 1");
+    if (stride < 1 || stride > m || m % stride != 0)
+        detail::throw_invalid_argument("edf_greenhall_strided: stride " + std::to_string(stride) +
+                                       " must lie in [1, m] and divide m = " + std::to_string(m));
+    const std::int64_t L = 1 + m * d;  // filter length in phase samples (F = m)
+    if (n_phase < L)
+        detail::throw_invalid_argument("edf_greenhall_strided: " + std::to_string(n_phase) +
+                                       " phase points are too few for m = " + std::to_string(m) + ", d = " +
+                                       std::to_string(d) + ": at least " + std::to_string(L) + " are needed");
+    const double md = static_cast<double>(m);
+    const std::int64_t per_tau = m / stride;  // S, terms per τ
+    const double S = static_cast<double>(per_tau);
+    const std::int64_t M = 1 + (n_phase - L) / stride;
+    const std::int64_t J = std::min<std::int64_t>(M, (d + 1) * per_tau);
+    const double Md = static_cast<double>(M);
+    const double r = Md / S;
+    const double jmax = static_cast<double>(gh::kJmax);
+
+    auto direct = [&](std::int64_t j, double terms, double spacing, double f) {
+        const double z0 = gh::sz(0.0, f, alpha, d);
+        return gh::basic_sum(j, terms, spacing, f, alpha, d) / (terms * z0 * z0);
+    };
+
+    double inv_edf = 0.0;
+    if (alpha <= 0) {
+        // Case 2: white FM to random-walk FM.
+        if (J <= gh::kJmax) {
+            const double f = (m * (d + 1) <= gh::kJmax) ? md : gh::kInfiniteF;
+            inv_edf = direct(J, Md, S, f);
+        } else if (r >= d + 1) {
+            const gh::Coefficients a = gh::table2(alpha, d);
+            inv_edf = (a.c0 - a.c1 / r) / r;
+        } else {
+            const double z0 = gh::sz(0.0, gh::kInfiniteF, alpha, d);
+            inv_edf = gh::basic_sum(gh::kJmax, jmax, jmax / r, gh::kInfiniteF, alpha, d) / (jmax * z0 * z0);
+        }
+    } else if (alpha == 1) {
+        // Case 3: flicker PM, normalised by Table 3.
+        if (J <= gh::kJmax) {
+            inv_edf = direct(J, Md, S, md);
+        } else {
+            const gh::Coefficients b = gh::table3(d);
+            const double norm = b.c0 + b.c1 * std::log(md);
+            if (r >= d + 1) {
+                const gh::Coefficients a = gh::table2(alpha, d);
+                inv_edf = (a.c0 - a.c1 / r) / (r * norm * norm);
+            } else {
+                const double mp = jmax / r;
+                inv_edf = gh::basic_sum(gh::kJmax, jmax, mp, mp, alpha, d) / (jmax * norm * norm);
+            }
+        }
+    } else {
+        // Case 4: white PM, correlation only at lags that are multiples of τ.
+        const double K = std::ceil(r);
+        if (K <= d) {
+            const double c0 = gh::binomial(2 * d, d);
+            double s = 0.0;
+            for (int k = 1; k < static_cast<int>(K); ++k) {
+                const double ck = gh::binomial(2 * d, d - k);
+                s += (1.0 - k / r) * ck * ck;
+            }
+            inv_edf = (1.0 + 2.0 * s / (c0 * c0)) / Md;
+        } else {
+            const gh::Coefficients a = gh::table2(2, d);
+            inv_edf = (a.c0 - a.c1 / r) / Md;
+        }
+    }
+    return 1.0 / inv_edf;
+}
+
 namespace detail {
 
 /// The simple EDF approximations of NIST SP 1065 Table 5 (after Stein 1985; the overlapping Allan variance,
