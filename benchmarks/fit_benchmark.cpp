@@ -1,8 +1,10 @@
 // OADEV plus the automatic fit of one day at 1 Hz (the paper's up-axis model): issue 6 asks under 1 s, issue 13 0.5 s.
 // Reproduce: cmake --workflow --preset bench && build/bench/benchmarks/fit_benchmark
+// The bootstrap's thread scaling: build/bench/benchmarks/fit_benchmark --benchmark_filter=Bootstrap
 
 #include <allan/fit.hpp>
 #include <allan/model_spec.hpp>
+#include <allan/parallel.hpp>
 #include <allan/variance.hpp>
 
 #include <benchmark/benchmark.h>
@@ -31,8 +33,26 @@ void BM_OadevAndAutoFitSecondOrderGaussMarkov(benchmark::State& state) {
     oadev_and_auto_fit(state, "gm2(sigma=30, w0=0.012) + white(N=0.3)", 22000);
 }
 
+// fit() with 20 bootstrap replicas of 1e6 samples (analyze's 1e6-epoch axis, white + GM + rw) on state.range(0)
+// threads: items/s = replicas/s. A replica is a simulation, the OADEV at the fitted m without intervals, and a fit.
+void BM_BootstrapReplicasOfAMillionSamples(benchmark::State& state) {
+    const allan::Model model = allan::parse_model("white(N=8e-3) + gm(tc=600, sigma=2e-2) + rw(K=2e-5)");
+    const Eigen::VectorXd y = allan::simulate(model, 1.0, 1000000, 5);
+    const allan::Curve c = allan::overlapping_avar(y, 1.0, allan::TauGrid::per_decade(10));
+    allan::FitOptions options;
+    options.tau0 = 1.0;
+    options.bootstrap = 20;
+    const allan::ScopedThreads threads(static_cast<unsigned>(state.range(0)));
+    for (auto _ : state) {
+        const allan::FitResult r = allan::fit(c, model, options);
+        benchmark::DoNotOptimize(r.parameters.front().sd);
+    }
+    state.SetItemsProcessed(state.iterations() * options.bootstrap);
+}
+
 }  // namespace
 
+BENCHMARK(BM_BootstrapReplicasOfAMillionSamples)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_OadevAndAutoFitOfOneDay)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OadevAndAutoFitSecondOrderGaussMarkov)->Unit(benchmark::kMillisecond);
 

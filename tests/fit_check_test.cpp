@@ -4,6 +4,7 @@
 // the seeds with binomial bounds), what a true model and a wrong one get.
 
 #include <allan/fit_check.hpp>
+#include <allan/parallel.hpp>
 #include <allan/variance.hpp>
 
 #include "support/matchers.hpp"
@@ -311,6 +312,33 @@ TEST(PredictiveCheck, IsDeterministicFromTheSeedAndReportsProgress) {
     EXPECT_NE(a.hi, other.hi);
     EXPECT_EQ(a.replicas, 20);
     EXPECT_EQ(a.seed, 42u);
+}
+
+TEST(PredictiveCheck, IsBitwiseTheSameForAnyThreadCount) {
+    // Replica b keeps seed + b and column b (parallel.hpp): 1, 2 and 3 threads give the same envelope to the
+    // bit, and the progress hook, called under a lock from whichever thread, counts 1, 2, … K in order.
+    const Curve c = allan::overlapping_avar(allan::simulate(kModel, 1.0, 4096, 8), 1.0, TauGrid::octave());
+    std::vector<allan::PredictiveCheck> checks;
+    for (unsigned threads : {1u, 2u, 3u}) {
+        const allan::ScopedThreads scope(threads);
+        std::vector<int> seen;
+        checks.push_back(allan::predictive_check(c, kModel, 23, 314, [&](int done, int all) {
+            EXPECT_EQ(all, 23);
+            seen.push_back(done);
+        }));
+        ASSERT_EQ(seen.size(), 23u) << threads << " threads";
+        for (int b = 0; b < 23; ++b) EXPECT_EQ(seen[static_cast<std::size_t>(b)], b + 1) << threads << " threads";
+    }
+    for (std::size_t t = 1; t < checks.size(); ++t) {
+        EXPECT_EQ(checks[t].lo, checks[0].lo) << t + 1 << " threads";
+        EXPECT_EQ(checks[t].hi, checks[0].hi) << t + 1 << " threads";
+        EXPECT_EQ(checks[t].inside, checks[0].inside) << t + 1 << " threads";
+    }
+    // A replica's failure still reaches the caller from a worker thread.
+    Curve too_long = c;
+    too_long.samples = 100;
+    const allan::ScopedThreads scope(3);
+    EXPECT_THROW(allan::predictive_check(too_long, kModel, 20, 1), allan::invalid_argument);
 }
 
 TEST(PredictiveCheck, WorksOnAGappedCurveAndOnPhaseData) {

@@ -6,6 +6,7 @@
 #include <allan/io/gnss_errors.hpp>
 #include <allan/io/solution_reader.hpp>
 #include <allan/model_spec.hpp>
+#include <allan/parallel.hpp>
 #include <allan/variance.hpp>
 
 #include "support/matchers.hpp"
@@ -177,6 +178,73 @@ TEST(Fit, BootstrapReportsEachReplicaInOrder) {
     ASSERT_EQ(seen.size(), 5u);
     for (int b = 0; b < 5; ++b) EXPECT_EQ(seen[static_cast<std::size_t>(b)], std::make_pair(b + 1, 5));
     for (std::size_t i = 0; i < quiet.parameters.size(); ++i) EXPECT_EQ(reported.parameters[i].sd, quiet.parameters[i].sd);
+}
+
+TEST(Fit, BootstrapIsBitwiseTheSameForAnyThreadCount) {
+    // Replica b keeps seed + b and slot b (parallel.hpp): 1, 2 and 3 threads give the same sd to the bit,
+    // and the progress hook, called under a lock from whichever thread, still counts 1, 2, … K in order.
+    const Model truth = allan::parse_model("white(N=1) + gm(tc=30, sigma=0.5) + rw(K=0.002)");
+    const Curve c = allan::overlapping_avar(allan::simulate(truth, 1.0, 20000, 11), 1.0, TauGrid::per_decade(10));
+    FitOptions o;
+    o.tau0 = 1.0;
+    o.bootstrap = 13;  // not a multiple of 2 or 3: the threads end unevenly
+    o.seed = 77;
+    std::vector<FitResult> results;
+    for (unsigned threads : {1u, 2u, 3u}) {
+        const allan::ScopedThreads scope(threads);
+        std::vector<int> seen;
+        o.on_bootstrap_replica = [&](int done, int all) {
+            EXPECT_EQ(all, 13);
+            seen.push_back(done);
+        };
+        results.push_back(allan::fit(c, truth, o));
+        ASSERT_EQ(seen.size(), 13u) << threads << " threads";
+        for (int b = 0; b < 13; ++b) EXPECT_EQ(seen[static_cast<std::size_t>(b)], b + 1) << threads << " threads";
+    }
+    ASSERT_EQ(results[0].uncertainty, "bootstrap 13");
+    for (std::size_t t = 1; t < results.size(); ++t) {
+        ASSERT_EQ(results[t].parameters.size(), results[0].parameters.size());
+        for (std::size_t i = 0; i < results[0].parameters.size(); ++i) {
+            EXPECT_EQ(results[t].parameters[i].value, results[0].parameters[i].value) << "parameter " << i;
+            EXPECT_EQ(results[t].parameters[i].sd, results[0].parameters[i].sd) << "parameter " << i << ", " << t + 1 << " threads";
+        }
+    }
+}
+
+TEST(Fit, BootstrapSdMatchesTheScatterOfIndependentFits) {
+    // The bootstrap's replicas reuse the data's EDF (its weights) and compute only the fitted points' m: its
+    // sd must still be the scatter of the estimator. Reference: the sd over 24 independent series of the
+    // same model, each analysed in full (OADEV with intervals, its own EDF) and fitted. The bootstrap sd of
+    // ln p from 40 replicas and the reference from 24 series each scatter by about 1/sqrt(2(n-1)) (11 %,
+    // 15 %), so ln of their ratio has an sd of about 0.19: the ratio lies in exp(±3 × 0.19) = [0.57, 1.75].
+    const Model truth = allan::parse_model("white(N=1) + gm(tc=40, sigma=0.6)");
+    constexpr std::int64_t kSamples = 20000;
+    constexpr int kSeries = 24;
+    std::vector<std::vector<double>> logs(3);
+    for (int s = 0; s < kSeries; ++s) {
+        const Curve c = allan::overlapping_avar(allan::simulate(truth, 1.0, kSamples, 500 + static_cast<std::uint64_t>(s)), 1.0,
+                                                TauGrid::per_decade(10));
+        FitOptions o;
+        o.tau0 = 1.0;
+        const FitResult r = allan::fit(c, truth, o);
+        for (std::size_t i = 0; i < 3; ++i) logs[i].push_back(std::log(r.parameters[i].value));
+    }
+    FitOptions o;
+    o.tau0 = 1.0;
+    o.bootstrap = 40;
+    o.seed = 9000;
+    const Curve data = allan::overlapping_avar(allan::simulate(truth, 1.0, kSamples, 499), 1.0, TauGrid::per_decade(10));
+    const FitResult b = allan::fit(data, truth, o);
+    ASSERT_EQ(b.uncertainty, "bootstrap 40");
+    for (std::size_t i = 0; i < 3; ++i) {
+        double mean = 0, sq = 0;
+        for (double v : logs[i]) mean += v / kSeries;
+        for (double v : logs[i]) sq += (v - mean) * (v - mean);
+        const double reference = std::sqrt(sq / (kSeries - 1));  // sd of ln p over the independent fits
+        const double bootstrap = b.parameters[i].sd / b.parameters[i].value;  // fit() reports |p|·sd(ln p)
+        EXPECT_GT(bootstrap / reference, 0.57) << b.parameters[i].name << ": bootstrap " << bootstrap << ", independent fits " << reference;
+        EXPECT_LT(bootstrap / reference, 1.75) << b.parameters[i].name << ": bootstrap " << bootstrap << ", independent fits " << reference;
+    }
 }
 
 TEST(Fit, AutoKeepsNoTermThatContributesNothing) {

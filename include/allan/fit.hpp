@@ -27,7 +27,8 @@
 ///
 /// Uncertainties: by default the Gauss–Newton covariance, which treats the Allan points as independent and
 /// so understates the scatter; with `bootstrap` > 0, a parametric bootstrap (that many series simulated from
-/// the fitted model, each analysed and fitted the same way). A parameter whose sd is unknown (at a bound of
+/// the fitted model, each one's variances computed at the fitted points' m and fitted the same way, with the
+/// data's weights; the replicas run on allan::threads() threads, and the sd is the same for any count). A parameter whose sd is unknown (at a bound of
 /// the identifiable range, or not determined by the curve) has sd = +∞ and a note; a parameter whose sd
 /// exceeds its value is flagged `identifiable = false`.
 
@@ -39,6 +40,7 @@
 #include <allan/fit_check.hpp>
 #include <allan/model_spec.hpp>
 #include <allan/models.hpp>
+#include <allan/parallel.hpp>
 #include <allan/read_off.hpp>
 #include <allan/simulate.hpp>
 #include <allan/tau_grid.hpp>
@@ -51,8 +53,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <exception>
 #include <functional>
+#include <iterator>
 #include <limits>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
@@ -540,6 +546,66 @@ inline Eigen::VectorXd gauss_newton_log_sd(const Model& model, const std::vector
     return log_derivative(model, theta, range).cwiseAbs().cwiseProduct(var.cwiseSqrt());
 }
 
+/// The cluster sizes of the fitted points: all a bootstrap replica needs to compute.
+inline TauGrid fitted_grid(const std::vector<Point>& points) {
+    std::vector<std::int64_t> ms;
+    ms.reserve(points.size());
+    for (const Point& p : points) ms.push_back(p.m);
+    return TauGrid::explicit_list(ms);
+}
+
+/// One bootstrap replica: `samples` rate samples of `fitted` simulated from `seed`, its statistic at the
+/// fitted points' m only and without intervals, fitted from `fitted`; ln|p| of each fitted parameter, in
+/// the fit's order. The replica's points keep the data's EDF (so their weights and log bias): the fit's
+/// weights are fixed from the data, and a replica repeats that fit on new variances. Throws
+/// invalid_argument when the replica cannot be fitted.
+inline Eigen::VectorXd bootstrap_replica(const Model& fitted, Statistic stat, const std::vector<Point>& points, const TauGrid& grid,
+                                         std::int64_t samples, double tau0, const Identifiable& range, double min_edf,
+                                         std::uint64_t seed) {
+    const Eigen::VectorXd y = simulate(fitted, tau0, samples, seed);
+    const Curve c = statistic_curve(stat, y, tau0, grid, DataKind::rate, IntervalOptions::none());
+    std::vector<Point> replica;
+    replica.reserve(points.size());
+    for (const Point& p : points) {
+        const auto it = std::lower_bound(c.points.begin(), c.points.end(), p.m, [](const CurvePoint& q, std::int64_t m) { return q.m < m; });
+        if (it == c.points.end() || it->m != p.m || !(it->avar > 0 && std::isfinite(it->avar))) continue;
+        Point q = p;
+        q.avar = it->avar;
+        replica.push_back(q);
+    }
+    Model r = fit_points(fitted, replica, tau0, range, min_edf).model;
+    std::vector<double> logs;
+    for (Term& t : r.terms)
+        for (const FreeParameter& p : free_parameters(t)) logs.push_back(std::log(std::abs(*p.value)));
+    return Eigen::Map<Eigen::VectorXd>(logs.data(), static_cast<Eigen::Index>(logs.size()));
+}
+
+/// Every bootstrap replica b = 0 … count−1 of bootstrap_replica() from seed + b, on up to threads()
+/// threads (parallel.hpp); slot b holds replica b, or nothing when it could not be fitted, whatever the
+/// thread count. `progress` (if set) is called under a lock with (replicas done, count), the counts rising.
+inline std::vector<std::optional<Eigen::VectorXd>> bootstrap_replicas(const Model& fitted, Statistic stat, const std::vector<Point>& points,
+                                                                      std::int64_t samples, double tau0, const Identifiable& range,
+                                                                      double min_edf, std::uint64_t seed, int count,
+                                                                      const std::function<void(int, int)>& progress) {
+    const TauGrid grid = fitted_grid(points);
+    std::vector<std::optional<Eigen::VectorXd>> slots(static_cast<std::size_t>(std::max(count, 0)));
+    std::mutex progress_mutex;
+    int done = 0;
+    parallel_for(count, [&](std::int64_t b) {
+        try {
+            slots[static_cast<std::size_t>(b)] =
+                bootstrap_replica(fitted, stat, points, grid, samples, tau0, range, min_edf, seed + static_cast<std::uint64_t>(b));
+        } catch (const invalid_argument&) {
+            // a replica too short for the structure: counted by the caller
+        }
+        if (progress) {
+            const std::lock_guard<std::mutex> lock(progress_mutex);
+            progress(++done, count);
+        }
+    });
+    return slots;
+}
+
 }  // namespace detail::fitting
 
 /// The model's expectation of every point of `curve` (its statistic; the exact curves of the sampled series
@@ -597,24 +663,12 @@ inline FitResult fit(const Curve& curve, const Model& start, const FitOptions& o
     if (options.bootstrap > 0) {
         if (!(options.tau0 > 0) || curve.samples < 2)
             detail::throw_invalid_argument("fit: the bootstrap needs tau0 and the series length of the curve");
-        std::vector<std::int64_t> ms;
-        for (const CurvePoint& p : curve) ms.push_back(p.m);
+        // Replica b keeps seed + b and slot b, and the sd sums the slots in order: the same for any thread count.
         std::vector<Eigen::VectorXd> replicas;
-        for (int b = 0; b < options.bootstrap; ++b) {
-            try {
-                const Eigen::VectorXd y = simulate(result.model, options.tau0, curve.samples, options.seed + static_cast<std::uint64_t>(b));
-                const Curve c = statistic_curve(curve.stat, y, options.tau0, TauGrid::explicit_list(ms));
-                Model r = df::fit_points(result.model, df::usable_points(c, options.min_edf), options.tau0, range, options.min_edf).model;
-                Eigen::VectorXd logs(log_sd.size());
-                Eigen::Index i = 0;
-                for (Term& t : r.terms)
-                    for (const df::FreeParameter& p : df::free_parameters(t)) logs(i++) = std::log(std::abs(*p.value));
-                replicas.push_back(logs);
-            } catch (const invalid_argument&) {
-                // a replica too short for the structure: counted below
-            }
-            if (options.on_bootstrap_replica) options.on_bootstrap_replica(b + 1, options.bootstrap);
-        }
+        for (std::optional<Eigen::VectorXd>& r :
+             df::bootstrap_replicas(result.model, curve.stat, points, curve.samples, options.tau0, range, options.min_edf, options.seed,
+                                    options.bootstrap, options.on_bootstrap_replica))
+            if (r) replicas.push_back(std::move(*r));
         result.uncertainty = "bootstrap " + std::to_string(options.bootstrap);
         if (2 * replicas.size() >= static_cast<std::size_t>(options.bootstrap) && replicas.size() >= 2) {
             Eigen::VectorXd mean = Eigen::VectorXd::Zero(log_sd.size()), sq = mean;
@@ -811,17 +865,36 @@ inline FitResult fit_auto(const Curve& curve, const FitOptions& options = {}, in
         Model best_model;
         double best_criterion = std::numeric_limits<double>::infinity();
         std::vector<std::string> best_notes;
-        for (const char* type : types) {
-            const std::string name = type;
-            if (!may_add(current, name)) continue;
-            Model candidate = current;
-            candidate.terms.push_back(df::starting_term(name, current, points, options.tau0));
-            if (points.size() <= df::parameter_count(candidate)) continue;
-            std::vector<std::string> candidate_notes;
-            FitResult r = df::fit_structure(candidate, points, options.tau0, range, options.min_edf, candidate_notes);
-            const double c = criterion_of(r);
-            selection.push_back(to_string(r.model) + "  criterion " + std::to_string(c));
-            if (c < best_criterion) best_criterion = c, best_model = r.model, best_notes = candidate_notes;
+        // The candidates are fitted on up to threads() threads, each into its own slot, and judged in the
+        // order of `types` (a failure too): the choice is the same for any thread count.
+        struct Tried {
+            bool fitted = false;
+            FitResult result;
+            std::vector<std::string> notes;
+            std::exception_ptr failure;
+        };
+        std::vector<Tried> tried(std::size(types));
+        detail::parallel_for(static_cast<std::int64_t>(tried.size()), [&](std::int64_t j) {
+            Tried& t = tried[static_cast<std::size_t>(j)];
+            try {
+                const std::string name = types[static_cast<std::size_t>(j)];
+                if (!may_add(current, name)) return;
+                Model candidate = current;
+                candidate.terms.push_back(df::starting_term(name, current, points, options.tau0));
+                if (points.size() <= df::parameter_count(candidate)) return;
+                t.fitted = true;
+                t.result = df::fit_structure(candidate, points, options.tau0, range, options.min_edf, t.notes);
+            } catch (...) {
+                t.fitted = true;
+                t.failure = std::current_exception();
+            }
+        });
+        for (Tried& t : tried) {
+            if (!t.fitted) continue;
+            if (t.failure) std::rethrow_exception(t.failure);
+            const double c = criterion_of(t.result);
+            selection.push_back(to_string(t.result.model) + "  criterion " + std::to_string(c));
+            if (c < best_criterion) best_criterion = c, best_model = t.result.model, best_notes = t.notes;
         }
         if (!(best_criterion < current_criterion)) break;
         current = best_model;

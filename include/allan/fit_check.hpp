@@ -13,6 +13,7 @@
 #include <allan/deviation.hpp>
 #include <allan/error.hpp>
 #include <allan/models.hpp>
+#include <allan/parallel.hpp>
 #include <allan/simulate.hpp>
 #include <allan/tau_grid.hpp>
 
@@ -27,6 +28,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <mutex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -224,7 +226,8 @@ inline void require_predictive_replicas(int replicas) {
 /// curves: curve.samples − 1, which make the same curve.samples phase points); on each, the curve's
 /// statistic at the curve's m, without intervals. Per point, lo/hi are the 2.5 % and 97.5 % quantiles of
 /// the K simulated deviations (Hyndman–Fan definition 6, see quantile_type6), and `inside` says whether
-/// the data's deviation lies in [lo, hi]. Deterministic from the seed.
+/// the data's deviation lies in [lo, hi]. Deterministic from the seed. The replicas run on up to
+/// allan::threads() threads (parallel.hpp); the result does not depend on the count.
 ///
 /// The simulated series have no gaps: with gaps the data's estimates scatter more than gap-free ones
 /// (fewer terms), so a gapped curve may fall outside the envelope more often than 5 % of its points
@@ -233,7 +236,8 @@ inline void require_predictive_replicas(int replicas) {
 ///
 /// @param replicas  K >= 20: with fewer, the envelope is the range of the replicas, which covers a draw of
 ///                  the model itself with probability (K−1)/(K+1) <= 90 %, too far from 95 % to judge by.
-/// @param progress  called after each replica with (replicas done, replicas in all), if set.
+/// @param progress  called after each replica with (replicas done, replicas in all), if set: under a lock,
+///                  from whichever thread finished it, with the count rising by one each call.
 /// @throws allan::invalid_argument for replicas < 20, a curve without points, tau0 or length, a curve
 ///         whose m exceeds its length, or a model simulate() refuses.
 inline PredictiveCheck predictive_check(const Curve& curve, const Model& model, int replicas, std::uint64_t seed,
@@ -253,8 +257,11 @@ inline PredictiveCheck predictive_check(const Curve& curve, const Model& model, 
     const TauGrid grid = TauGrid::explicit_list(ms);
 
     const std::size_t n = curve.points.size();
+    // Replica b keeps seed + b and fills column b, whatever thread runs it: the envelope is the same for any count.
     std::vector<std::vector<double>> dev(n, std::vector<double>(static_cast<std::size_t>(replicas)));
-    for (int b = 0; b < replicas; ++b) {
+    std::mutex progress_mutex;
+    int done = 0;
+    detail::parallel_for(replicas, [&](std::int64_t b) {
         const Eigen::VectorXd y = simulate(model, curve.tau0, count, seed + static_cast<std::uint64_t>(b));
         Curve c;
         try {
@@ -272,8 +279,11 @@ inline PredictiveCheck predictive_check(const Curve& curve, const Model& model, 
                                                std::to_string(curve.points[k].m));
             dev[k][static_cast<std::size_t>(b)] = it->dev();
         }
-        if (progress) progress(b + 1, replicas);
-    }
+        if (progress) {
+            const std::lock_guard<std::mutex> lock(progress_mutex);
+            progress(++done, replicas);
+        }
+    });
 
     PredictiveCheck out;
     out.replicas = replicas;

@@ -3,6 +3,7 @@
 #include "commands.hpp"
 
 #include <allan/error.hpp>
+#include <allan/parallel.hpp>
 
 #include <CLI/CLI.hpp>
 
@@ -48,11 +49,33 @@ void check_integer_options(CLI::App& app) {
     }
 }
 
+// The largest --threads: parallel.hpp's limit for ALLAN_THREADS, far above any machine's cores.
+constexpr unsigned kMostThreads = 4096;
+
+// The global --threads option, taken before or after the subcommand (its subcommands fall through to it) and
+// applied with allan::set_threads before the subcommand runs. Results do not depend on it (parallel.hpp).
+void add_threads_option(CLI::App& app, unsigned& threads) {
+    app.add_option("--threads", threads,
+                   "threads for the kernels and the bootstrap and predictive-check replicas, before or after the "
+                   "subcommand (default 0: the hardware concurrency, or ALLAN_THREADS); results do not depend on it")
+        ->check(CLI::Validator(decimal_integer_error<std::uint64_t>, ""))
+        ->check(CLI::Range(0u, kMostThreads));
+    for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {  // each subcommand's --help says so too
+        const std::string footer = sub->get_footer();
+        sub->footer(footer + (footer.empty() ? "" : "\n") +
+                    "--threads N (also before the subcommand): threads to use, 0 = the hardware concurrency (default)");
+    }
+    app.parse_complete_callback([&threads, &app] {
+        if (app.count("--threads") > 0) allan::set_threads(threads);
+    });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
     CLI::App app{"allan: Allan-variance analysis of GNSS positioning errors and other error series"};
     app.require_subcommand(1);
+    app.fallthrough();  // the subcommands made below pass --threads on to the app
     allan::cli::add_analyze_command(app);
     allan::cli::add_dev_command(app);
     allan::cli::add_errors_command(app);
@@ -62,6 +85,8 @@ int main(int argc, char** argv) {
     allan::cli::add_psd_command(app);
     allan::cli::add_simulate_command(app);
     check_integer_options(app);
+    unsigned threads = 0;
+    add_threads_option(app, threads);
     try {
         // CLI11 reports an unknown first word only as "a subcommand is required"; name it instead.
         if (argc > 1 && argv[1][0] != '-') {
