@@ -35,6 +35,7 @@ target_link_libraries(allan INTERFACE Eigen3::Eigen Boost::headers Threads::Thre
 
 # --- allan::io: the compiled readers ---------------------------------------------------------------
 add_library(allan_io
+  src/io/binary_series.cpp
   src/io/file_text.cpp
   src/io/geodesy.cpp
   src/io/gnss_errors.cpp
@@ -64,7 +65,8 @@ if(ALLAN_BUILD_CLI)
                            src/cli/series_input.cpp src/cli/fit_command.cpp src/cli/psd_command.cpp
                            src/cli/json_output.cpp src/cli/solution_options.cpp src/cli/analyze_command.cpp
                            src/cli/kalman_command.cpp src/cli/gap_options.cpp src/cli/output_file.cpp
-                           src/cli/tau_options.cpp src/cli/statistic_option.cpp)
+                           src/cli/tau_options.cpp src/cli/statistic_option.cpp
+                           src/cli/stream_input.cpp)
   set_target_properties(allan_cli PROPERTIES OUTPUT_NAME allan)
   target_link_libraries(allan_cli PRIVATE allan::allan allan::io CLI11::CLI11 nlohmann_json::nlohmann_json)
   allan_target_warnings(allan_cli)

@@ -2,10 +2,13 @@
 // Reproduce: cmake --workflow --preset bench && build/bench/benchmarks/variance_benchmark
 
 #include <allan/deviation.hpp>
+#include <allan/parallel.hpp>
+#include <allan/simd.hpp>
 #include <allan/variance.hpp>
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <random>
 #include <string>
 
@@ -57,6 +60,47 @@ void BM_OverlappingAvarOctaveWithIntervals(benchmark::State& state) {
     run(state, [](const Eigen::VectorXd& y) { return allan::overlapping_avar(y, 1.0, allan::TauGrid::octave()); });
 }
 
+// The default call at 1 and 2 threads (range 1), intervals on: the noise identification's share is
+// this minus BM_OverlappingAvarOctave at the same thread count.
+void BM_OverlappingAvarOctaveWithIntervalsThreads(benchmark::State& state) {
+    const allan::ScopedThreads threads(static_cast<unsigned>(state.range(1)));
+    run(state, [](const Eigen::VectorXd& y) { return allan::overlapping_avar(y, 1.0, allan::TauGrid::octave()); });
+}
+
+// Every m (--taus all) of 1e5 samples, with (range 0 = 1) and without intervals.
+void BM_OverlappingAvarAllTaus(benchmark::State& state) {
+    const allan::IntervalOptions intervals = state.range(0) ? allan::IntervalOptions{} : kNone;
+    run(state, [&](const Eigen::VectorXd& y) { return allan::overlapping_avar(y, 1.0, allan::TauGrid::all(), allan::DataKind::rate, intervals); },
+        100000);
+}
+
+// The default call without intervals on one SIMD path (range 1: portable, avx2, avx512) and thread count
+// (range 2): the dispatch and thread scaling of issue 16. A path the machine lacks is reported as skipped.
+void BM_OverlappingAvarOctavePath(benchmark::State& state) {
+    const auto path = static_cast<allan::SimdPath>(state.range(1));
+    const std::vector<allan::SimdPath> paths = allan::available_simd_paths();
+    if (std::find(paths.begin(), paths.end(), path) == paths.end()) {
+        state.SkipWithError((std::string(allan::to_string(path)) + " is not available on this machine").c_str());
+        return;
+    }
+    const allan::ScopedSimdPath scoped_path(path);
+    const allan::ScopedThreads scoped_threads(static_cast<unsigned>(state.range(2)));
+    state.SetLabel(std::string(allan::to_string(path)) + ", " + std::to_string(state.range(2)) + " thread(s)");
+    run(state, [](const Eigen::VectorXd& y) {
+        return allan::overlapping_avar(y, 1.0, allan::TauGrid::octave(), allan::DataKind::rate, kNone);
+    });
+}
+
+// The one-pass floor: Σ(x[i+2] − 2x[i+1] + x[i])² once over the phase of N samples, one thread, on the
+// chosen path (ALLAN_SIMD): what a single m costs when the three streams are adjacent. Bytes/s = 8·N/time.
+void BM_OnePassFloor(benchmark::State& state) {
+    const Eigen::VectorXd y = white(state.range(0));
+    const auto s = allan::detail::make_phase_series<double>(y, 1.0, allan::DataKind::rate);
+    for (auto _ : state) benchmark::DoNotOptimize(allan::detail::squared_differences(s.x.data(), 1, s.points() - 2, 2));
+    state.SetLabel(allan::to_string(allan::simd_path()));
+    state.SetBytesProcessed(state.iterations() * s.points() * static_cast<std::int64_t>(sizeof(double)));
+}
+
 // Every statistic at N = 1e6, octave grid, kernel alone (range 0) and with intervals (range 1).
 void BM_StatisticOctave(benchmark::State& state) {
     const auto stat = static_cast<allan::Statistic>(state.range(0));
@@ -73,6 +117,17 @@ BENCHMARK(BM_OverlappingAvarOctave)->RangeMultiplier(10)->Range(100000, 10000000
 BENCHMARK(BM_OverlappingAvarOctavePhase)->RangeMultiplier(10)->Range(100000, 10000000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AvarOctave)->RangeMultiplier(10)->Range(100000, 10000000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OverlappingAvarOctaveWithIntervals)->RangeMultiplier(10)->Range(100000, 10000000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OverlappingAvarOctavePath)
+    ->ArgsProduct({{100000, 1000000, 10000000}, {0, 1, 2}, {1, 2}})
+    ->ArgNames({"n", "path", "threads"})
+    ->UseRealTime()  // the main thread's CPU time misses the helpers' work
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OverlappingAvarOctaveWithIntervalsThreads)
+    ->ArgsProduct({{100000, 1000000, 10000000}, {1, 2}})
+    ->ArgNames({"n", "threads"})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OverlappingAvarAllTaus)->Arg(0)->Arg(1)->ArgNames({"intervals"})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OnePassFloor)->RangeMultiplier(10)->Range(100000, 10000000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_StatisticOctave)->ArgsProduct({{0, 1, 2, 3, 4, 5, 6}, {0, 1}})->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

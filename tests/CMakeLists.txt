@@ -17,6 +17,7 @@ include(GoogleTest)
 allan_add_test(tau_grid_test)
 allan_add_test(variance_test)
 allan_add_test(text_series_test)
+allan_add_test(binary_series_test)
 allan_add_test(edf_test)
 allan_add_test(confidence_test)
 allan_add_test(deviation_test)
@@ -45,6 +46,29 @@ allan_add_test(gaps_test)
 allan_add_test(resolution_test)
 allan_add_test(theo_test)
 allan_add_test(time_error_test)
+allan_add_test(online_allan_test)
+# The SIMD dispatch (simd.hpp) and the threaded kernels: every path, 1 to 8 threads (issue 16).
+allan_add_test(simd_test)
+
+# The Stable32 and closed-form suites again on each dispatch path the configuring machine runs, on three
+# threads (ALLAN_SIMD, ALLAN_THREADS: simd.hpp, parallel.hpp). CI tests on the machine it configures on.
+set(allan_simd_paths portable)
+if(CMAKE_HOST_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND EXISTS /proc/cpuinfo)
+  file(READ /proc/cpuinfo allan_cpuinfo)
+  if(allan_cpuinfo MATCHES "[ \t]avx2[ \n]" AND allan_cpuinfo MATCHES "[ \t]fma[ \n]")
+    list(APPEND allan_simd_paths avx2)
+  endif()
+  if(allan_cpuinfo MATCHES "[ \t]avx512f[ \n]")
+    list(APPEND allan_simd_paths avx512)
+  endif()
+endif()
+foreach(allan_path IN LISTS allan_simd_paths)
+  foreach(allan_exe deviation_test variance_test total_test gaps_test noise_id_test)
+    add_test(NAME ${allan_exe}_simd_${allan_path}_threads3 COMMAND ${allan_exe})
+    set_tests_properties(${allan_exe}_simd_${allan_path}_threads3
+                         PROPERTIES ENVIRONMENT "ALLAN_SIMD=${allan_path};ALLAN_THREADS=3")
+  endforeach()
+endforeach()
 
 # The SVG plots (svg_plot.hpp, analysis_plots.hpp), read back by an XML parser.
 find_package(EXPAT REQUIRED)
@@ -73,6 +97,12 @@ if(ALLAN_BUILD_CLI)
   allan_add_cli_test(cli_gaps_test nlohmann_json::nlohmann_json)
   # The grid and statistic options: --taus in seconds, skipped m, --alpha per tau, --stat, bias correction.
   allan_add_cli_test(cli_taus_test nlohmann_json::nlohmann_json)
+  # allan dev --stream (issue 16, item 6): the in-memory curve, read in blocks.
+  allan_add_cli_test(cli_stream_test nlohmann_json::nlohmann_json)
+  # Binary input (.f64, .f32, .npy, --format) and simulate's binary outputs, against text of the same values.
+  allan_add_cli_test(cli_binary_test nlohmann_json::nlohmann_json)
+  # The global --threads option: byte-identical outputs for any count, bad counts refused (issue 16).
+  allan_add_cli_test(cli_threads_test)
   add_subdirectory(cli)
 endif()
 

@@ -469,4 +469,25 @@ TEST(CliTaus, AnalyzeRefusesAStatisticWithoutModelCurvesAndSkipsLikeDev) {
     }
 }
 
+// issue 16, item 7: --taus all says how long it would take and refuses above a minute unless --force.
+// 2e6 samples of oadev are N²/4 = 1e12 terms, hours on any machine; 3e4 samples of mtotdev, O(N³), too.
+TEST(CliTaus, AllTausEstimatesItsCostAndRefusesALongRunUnlessForced) {
+    const std::string big = write_series("all_taus_big.txt", gaussian_white(2000000, 3));
+    const CommandResult r = run_allan("dev --input " + big + " --taus all");
+    EXPECT_NE(r.status, 0);
+    EXPECT_EQ(r.out, "");
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find("--taus all: every m from 1 to 1000000 of oadev for 2000000 samples would take about"),
+              std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("or add --force"), std::string::npos) << r.err;
+    const std::string cubic = write_series("all_taus_cubic.txt", gaussian_white(30000, 4));
+    expect_one_line_failure("dev --input " + cubic + " --taus all --stat mtotdev", "of mtotdev for 30000 samples would take about");
+    // A cheap all-τ run goes ahead without --force, and --force is accepted: both give every m.
+    const std::string small = write_series("all_taus_small.txt", gaussian_white(2000, 5));
+    for (const char* force : {"", " --force"}) {
+        const nlohmann::json j = json_of("dev --input " + small + " --taus all --json" + force);
+        EXPECT_EQ(j.at("series")[0].at("points").size(), 1000u) << force;
+    }
+}
+
 }  // namespace

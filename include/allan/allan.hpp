@@ -16,11 +16,13 @@
 #include <allan/model_spec.hpp>
 #include <allan/models.hpp>
 #include <allan/noise_id.hpp>
+#include <allan/online_allan.hpp>
 #include <allan/parallel.hpp>
 #include <allan/psd.hpp>
 #include <allan/read_off.hpp>
 #include <allan/resolution.hpp>
 #include <allan/scalar_traits.hpp>
+#include <allan/simd.hpp>
 #include <allan/simulate.hpp>
 #include <allan/tau_grid.hpp>
 #include <allan/term_traits.hpp>

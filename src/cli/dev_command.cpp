@@ -8,7 +8,10 @@
 #include "tau_options.hpp"
 #include "text_format_option.hpp"
 
+#include "stream_input.hpp"
+
 #include <allan/deviation.hpp>
+#include <allan/online_allan.hpp>
 #include <allan/resolution.hpp>
 
 #include <nlohmann/json.hpp>
@@ -41,6 +44,8 @@ struct DevOptions {
     GapChoice gaps;
     WindowOptions window;
     io::TextFormat text_format;
+    std::string format;  // --format: text, f64, f32, npy; empty: from the extension
+    bool stream = false;  // --stream: read in blocks through OnlineAllan (stream_input.hpp)
 };
 
 BiasCorrection bias_of(const DevOptions& o) { return o.no_bias_correction ? BiasCorrection::none : BiasCorrection::stable32; }
@@ -75,6 +80,8 @@ Curve compute(const DevOptions& o, Eigen::VectorXd data, const TauGrid& grid, co
     const DataKind kind = o.kind == "phase" ? DataKind::phase : DataKind::rate;
     const Statistic stat = parse_statistic(o.stat);
     filled = apply_fill(o.gaps, kind, data);
+    guard_all_taus(o.taus, stat, static_cast<std::int64_t>(data.size()),
+                   [&](const TauGrid& sample) { curve_at(o, stat, data, sample, kind, IntervalOptions::at(o.ci)); });
     if (alpha_of_m.empty())
         return curve_at(o, stat, data, grid, kind, o.alpha.empty() ? IntervalOptions::at(o.ci) : IntervalOptions::with_alpha(o.alpha[0], o.ci));
     std::map<int, Curve> by_alpha;
@@ -158,12 +165,44 @@ void print_json(const DevOptions& o, const std::vector<std::string>& names, cons
     std::cout << out.dump() << "\n";
 }
 
+// --stream: the input in blocks through OnlineAllan, in bounded memory; printed as the in-memory curve is.
+void run_stream(const DevOptions& o) {
+    if (parse_statistic(o.stat) != Statistic::oadev) throw invalid_argument("--stream computes oadev only, got --stat " + o.stat);
+    if (o.columns.size() > 1) throw invalid_argument("--stream reads one column (--column K)");
+    if (o.window.given()) throw invalid_argument("--stream reads the whole input: no --skip or --duration");
+    if (o.alpha.size() > 1) throw invalid_argument("--stream takes one --alpha for every tau");
+    if (o.gaps.fill != "none") throw invalid_argument("--stream keeps the strict gap rule: no --fill");
+    const DataKind kind = o.kind == "phase" ? DataKind::phase : DataKind::rate;
+    const IntervalOptions intervals = o.alpha.empty() ? IntervalOptions::at(o.ci) : IntervalOptions::with_alpha(o.alpha[0], o.ci);
+    const int column = o.columns.empty() ? o.column : o.columns[0];
+    const std::string name = std::to_string(column);
+    std::vector<Curve> curves;
+    try {
+        OnlineAllan online(o.tau0, kind, tau_grid(o.taus, o.tau0), OnlineAllan::default_exact_limit, intervals);
+        stream_series(o.input, column, o.format, [&](const double* v, std::size_t n) { online.push(v, n); });
+        curves.push_back(online.curve());
+    } catch (const parse_error&) {
+        throw;
+    } catch (const invalid_argument& e) {
+        throw invalid_argument(o.input + ", column " + name + ": " + e.what());
+    }
+    LoadedSeries loaded;
+    loaded.tau0 = o.tau0;
+    std::cerr << skipped_note("dev", "column " + name, curves[0]);
+    if (o.json)
+        print_json(o, {name}, curves, {0}, loaded, {Resolution{}});
+    else
+        print_table(o, {name}, curves, {0}, loaded, {Resolution{}});
+}
+
 void run(const DevOptions& given) {
     if (!(given.ci > 0 && given.ci < 1))
         throw invalid_argument("--ci must lie strictly between 0 and 1, got " + std::to_string(given.ci));
     check_taus(given.taus);
-    const LoadedSeries loaded = load_series({given.input, given.columns.empty() ? std::vector<int>{given.column} : given.columns,
-                                             given.tau0, given.tau0_given, given.columns_given, given.kind_given, given.window, given.text_format});
+    if (given.stream) return run_stream(given);
+    LoadedSeries loaded = load_series({given.input, given.columns.empty() ? std::vector<int>{given.column} : given.columns, given.tau0,
+                                       given.tau0_given, given.columns_given, given.kind_given, given.window, given.text_format},
+                                      given.format);
     DevOptions o = given;
     o.tau0 = loaded.tau0;
     if (loaded.from_solution) o.kind = "rate";
@@ -173,12 +212,12 @@ void run(const DevOptions& given) {
     std::vector<Curve> curves;
     std::vector<std::int64_t> filled;
     std::vector<Resolution> resolution;
-    for (const NamedSeries& s : loaded.series) {
+    for (NamedSeries& s : loaded.series) {
         names.push_back(s.name);
         resolution.push_back(detect_resolution(s.values));
         try {
             filled.push_back(0);
-            curves.push_back(compute(o, s.values, grid, alpha_of_m, filled.back()));
+            curves.push_back(compute(o, std::move(s.values), grid, alpha_of_m, filled.back()));  // the series' last use: no copy
         } catch (const invalid_argument& e) {
             throw invalid_argument(o.input + ", " + series_label(loaded, s.name) + ": " + e.what());
         }
@@ -232,9 +271,13 @@ void add_dev_command(CLI::App& app) {
     dev->add_flag("--no-bias-correction", o->no_bias_correction,
                   "leave totdev, htotdev and theo1 as summed, not divided by Stable32's bias for their noise type");
     dev->add_flag("--json", o->json, "print JSON instead of a table");
+    dev->add_flag("--stream", o->stream,
+                  "read the input in 1 MiB blocks in bounded memory (a text file, - for standard input, or .f64/.f32): oadev, "
+                  "exact for m <= 4096, above it a strided estimate with its own EDF; missing samples follow the strict rule");
     add_gap_options(*dev, o->gaps);
     add_window_options(*dev, o->window);
     add_text_format_options(*dev, o->text_format);
+    add_series_format_option(*dev, o->format);
     dev->footer(dev_footer());
     dev->callback([o, dev] {
         o->tau0_given = dev->count("--tau0") > 0;

@@ -1,8 +1,13 @@
 #include "tau_options.hpp"
 
+#include <allan/detail/curve_builder.hpp>
 #include <allan/error.hpp>
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <cstddef>
+#include <cstdio>
 #include <string>
 
 namespace allan::cli {
@@ -19,7 +24,8 @@ std::string taus_footer() {
            "  all            every m from 1 to the largest the statistic allows (about N/2 for oadev, N/3 for\n"
            "                 mdev and hdev): N/2 points of O(N) each, O(N^2) in all - 2 s for 10^5 samples of\n"
            "                 oadev, minutes for 10^6; mtotdev, ttotdev and htotdev cost O(N*m) per m, O(N^3) in\n"
-           "                 all - a minute for 10^4 samples\n"
+           "                 all - a minute for 10^4 samples. The time is estimated first, from a timed run of a\n"
+           "                 few m, and a run of more than a minute is refused unless --force\n"
            "  per-decade:K   K log-spaced m per decade\n"
            "  1,10,100       these cluster sizes m\n"
            "  10s,100s,1e4s  these cluster times in seconds, each a whole multiple of tau0 (m = tau/tau0;\n"
@@ -32,6 +38,7 @@ void add_tau_options(CLI::App& cmd, TauChoice& choice, const std::string& defaul
     choice.text = default_text;
     cmd.add_option("--taus", choice.text, taus_help(default_text));
     cmd.add_flag("--strict-taus", choice.strict, "a listed m (or tau) that the statistic cannot use is an error, not skipped");
+    cmd.add_flag("--force", choice.force, "run --taus all even when it is estimated to take more than a minute");
 }
 
 void check_taus(const TauChoice& choice) {
@@ -48,6 +55,77 @@ TauGrid tau_grid(const TauChoice& choice, double tau0) {
     } catch (const invalid_argument& e) {
         throw invalid_argument(std::string("--taus: ") + e.what());
     }
+}
+
+namespace {
+
+// How the work of one m grows: n/m terms (non-overlapping), n (overlapping), n·m (windowed totals, Thêo1).
+enum class Growth { inverse, constant, linear };
+
+Growth growth_of(Statistic stat) {
+    switch (stat) {
+        case Statistic::adev:
+        case Statistic::hdev: return Growth::inverse;
+        case Statistic::mtotdev:
+        case Statistic::ttotdev:
+        case Statistic::htotdev:
+        case Statistic::theo1:
+        case Statistic::theoh: return Growth::linear;
+        default: return Growth::constant;
+    }
+}
+
+// Σ over m = first … last of the work of one m, in units of n.
+double work(Growth g, double first, double last) {
+    if (last < first) return 0;
+    switch (g) {
+        case Growth::inverse: return std::log((last + 0.5) / (first - 0.5));  // Σ 1/m
+        case Growth::linear: return (first + last) * (last - first + 1) / 2;
+        default: return last - first + 1;
+    }
+}
+
+std::string duration_text(double seconds) {
+    char text[64];
+    if (seconds < 120)
+        std::snprintf(text, sizeof text, "%.0f s", seconds);
+    else if (seconds < 7200)
+        std::snprintf(text, sizeof text, "%.0f min", seconds / 60);
+    else if (seconds < 172800)
+        std::snprintf(text, sizeof text, "%.0f h", seconds / 3600);
+    else
+        std::snprintf(text, sizeof text, "%.0f days", seconds / 86400);
+    return text;
+}
+
+}  // namespace
+
+void guard_all_taus(const TauChoice& choice, Statistic stat, std::int64_t samples, const std::function<void(const TauGrid&)>& run) {
+    if (choice.force || choice.text != "all") return;  // TauGrid::parse takes exactly "all" for the grid
+    std::int64_t largest = detail::max_cluster_size(stat, samples + 1);
+    if (largest <= 0) largest = samples / 2;  // Thêo1, MTIE, TIE rms: about half the record
+    const Growth g = growth_of(stat);
+    const double n = static_cast<double>(samples);
+    const double total = n * work(g, 1, static_cast<double>(largest));
+    if (total < 2e8) return;  // well under a second on any machine this runs on
+    // A sample of the grid: three m spread over the range (the small end for the n·m statistics, where the
+    // large m alone would take too long), timed on this machine with its threads.
+    std::vector<std::int64_t> sample;
+    if (g == Growth::linear)
+        sample = {1, 2, 3, 4};
+    else
+        sample = {std::max<std::int64_t>(1, largest / 64), std::max<std::int64_t>(1, largest / 8), std::max<std::int64_t>(1, largest / 2)};
+    double sampled = 0;
+    for (std::int64_t m : sample) sampled += n * work(g, static_cast<double>(m), static_cast<double>(m));
+    const auto start = std::chrono::steady_clock::now();
+    run(TauGrid::explicit_list(sample).skip_out_of_range(true));
+    const double spent = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double estimate = spent * total / sampled;
+    if (estimate <= all_taus_limit_s) return;
+    throw invalid_argument("--taus all: every m from 1 to " + std::to_string(largest) + " of " + to_string(stat) + " for " +
+                           std::to_string(samples) + " samples would take about " + duration_text(estimate) +
+                           " here (estimated from a timed run of " + std::to_string(sample.size()) +
+                           " of them); refused above a minute: choose octave, decade or per-decade:K, or add --force");
 }
 
 std::vector<std::int64_t> listed_cluster_sizes(const TauChoice& choice, double tau0) {

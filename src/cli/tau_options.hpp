@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -18,7 +19,11 @@ namespace allan::cli {
 struct TauChoice {
     std::string text;     ///< --taus as given
     bool strict = false;  ///< --strict-taus: a listed m without a term is an error
+    bool force = false;   ///< --force: run --taus all however long it would take
 };
+
+/// The most seconds --taus all may take without --force.
+inline constexpr double all_taus_limit_s = 60.0;
 
 /// The --taus help line: the grids and the list forms, m or seconds.
 std::string taus_help(const std::string& default_text);
@@ -36,6 +41,12 @@ void check_taus(const TauChoice& choice);
 /// The grid for a series at sample interval tau0 [s]; a list skips the m a statistic cannot use unless
 /// --strict-taus.
 TauGrid tau_grid(const TauChoice& choice, double tau0);
+
+/// --taus all on `samples` samples of `stat`: estimates the seconds it would take from a timed run of a few
+/// of its m (`run` computes the statistic on a grid) and the work per m (n/m, n or n·m terms), and throws
+/// allan::invalid_argument, saying how long, when that exceeds all_taus_limit_s and --force was not given.
+/// Does nothing for other grids or when the whole curve is cheap.
+void guard_all_taus(const TauChoice& choice, Statistic stat, std::int64_t samples, const std::function<void(const TauGrid&)>& run);
 
 /// The cluster sizes of a list as written (order kept, duplicates kept), e.g. for per-τ values; empty when
 /// --taus is a rule (octave, decade, all, per-decade:K).
