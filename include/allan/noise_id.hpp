@@ -272,19 +272,20 @@ public:
     TermSum<Acc> modified_avar_terms(std::int64_t m) {
         const auto it = mvar_.find(m);
         if (it != mvar_.end()) return it->second;
-        return mvar_[m] = s_.has_gaps() ? sum_modified(s_, prefix(), m) : modified_sum_sliding(s_, m);
+        return mvar_[m] = modified_terms(m);
     }
-    /// Tasks that compute the modified sums of the m of `ms` not yet known, one m each; their results are
-    /// kept by keep_modified() once the tasks have run.
+    /// Tasks that compute the modified sums of the m of `ms` not yet known, one m each, to run beside the
+    /// lag-1 pass; keep_modified() keeps their results once they have run.
     std::vector<std::function<void()>> modified_tasks(const std::vector<std::int64_t>& ms) {
         pending_.clear();
         for (std::int64_t m : ms)
             if (!s_.has_gaps() && mvar_.find(m) == mvar_.end() && std::find(pending_.begin(), pending_.end(), m) == pending_.end())
                 pending_.push_back(m);
         pending_sums_.assign(pending_.size(), TermSum<Acc>());
+        if (!pending_.empty() && uses_prefix()) prefix();  // built once, before the tasks share it
         std::vector<std::function<void()>> tasks;
         for (std::size_t j = 0; j < pending_.size(); ++j)
-            tasks.emplace_back([this, j] { pending_sums_[j] = modified_sum_sliding(s_, pending_[j]); });
+            tasks.emplace_back([this, j] { pending_sums_[j] = modified_terms(pending_[j]); });
         return tasks;
     }
     void keep_modified() {
@@ -293,6 +294,13 @@ public:
     }
 
 private:
+    // Up to 2^20 points (16 MiB of prefix sums) the modified sums come from the prefix sums, whose terms
+    // are vectorised (all-τ grids ask for thousands of them); beyond, from the sliding sum, which needs no
+    // array. The choice depends on the series only, so each m's value is the same in any grid.
+    bool uses_prefix() const { return s_.has_gaps() || s_.points() <= (std::int64_t(1) << 20); }
+    TermSum<Acc> modified_terms(std::int64_t m) {
+        return uses_prefix() ? sum_modified(s_, prefix(), m) : modified_sum_sliding(s_, m);
+    }
     static std::int64_t key(std::int64_t m, int dmax, bool overlapping) { return m * 8 + dmax * 2 + (overlapping ? 1 : 0); }
     const PhaseSeries<Acc>& s_;
     std::unique_ptr<PrefixSum<Acc>> prefix_;
