@@ -6,6 +6,8 @@
 
 #include <allan/online_allan.hpp>
 
+#include "white_samples.hpp"
+
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -16,12 +18,7 @@
 
 namespace {
 
-Eigen::VectorXd white(Eigen::Index n) {
-    std::mt19937_64 bits(42);
-    Eigen::VectorXd v(n);
-    for (Eigen::Index i = 0; i < n; ++i) v(i) = static_cast<double>(bits() >> 11) * 0x1.0p-53 - 0.5;
-    return v;
-}
+Eigen::VectorXd white(Eigen::Index n) { return allan::bench::white_samples(n); }
 
 // Pushes in blocks of state.range(1) samples, as a reader would.
 void BM_OnlinePush(benchmark::State& state) {

@@ -142,60 +142,45 @@ inline Coefficients table3(int d) {
 }  // namespace greenhall
 }  // namespace detail
 
-/// Equivalent degrees of freedom of an Allan- or Hadamard-family variance estimate under power-law noise
-/// S_y(f) ∝ f^alpha, by the algorithm of Greenhall & Riley (2003) (its Cases 1–4, with J_max = 100).
-///
-/// | statistic | d | overlapping | modified |
-/// |-----------|---|-------------|----------|
-/// | ADEV      | 2 | false       | false    |
-/// | OADEV     | 2 | true        | false    |
-/// | MDEV, TDEV| 2 | true        | true     |
-/// | HDEV      | 3 | false       | false    |
-/// | OHDEV     | 3 | true        | false    |
-///
-/// @param alpha        noise exponent of S_y ∝ f^alpha: 2 white PM, 1 flicker PM, 0 white FM,
-///                     −1 flicker FM, −2 random-walk FM.
-/// @param d            order of the phase difference: 2 Allan family, 3 Hadamard family.
-/// @param m            cluster size (averaging factor), τ = m·τ0; m >= 1.
-/// @param n_phase      number of phase points N_x (rate data of N samples: N + 1). It must leave at
-///                     least one term: N_x >= L = m/F + m·d (F = 1 modified, F = m unmodified).
-/// @param overlapping  true for the fully overlapped estimators (stride τ0), false for stride τ.
-/// @param modified     true for the modified variances (MVAR, TVAR).
-/// @return the EDF, a positive real number (dimensionless).
-/// @throws allan::invalid_argument for alpha outside [−2, 2], d not 2 or 3, alpha + 2d <= 1 (the
-///         variance does not converge), m < 1, or too few points.
-inline double edf_greenhall(int alpha, int d, std::int64_t m, std::int64_t n_phase, bool overlapping, bool modified) {
-    namespace gh = detail::greenhall;
-    if (alpha < -2 || alpha > 2)
-        detail::throw_invalid_argument("edf_greenhall: alpha = " + std::to_string(alpha) +
-                                       " is not a power-law exponent in [-2, 2] (2 white PM ... -2 random-walk FM)");
-    if (d != 2 && d != 3)
-        detail::throw_invalid_argument("edf_greenhall: d = " + std::to_string(d) +
-                                       " must be 2 (Allan family) or 3 (Hadamard family)");
-    if (alpha + 2 * d <= 1)
-        detail::throw_invalid_argument("edf_greenhall: alpha + 2d = " + std::to_string(alpha + 2 * d) +
-                                       " <= 1: the variance does not converge for this noise");
-    if (m < 1) detail::throw_invalid_argument("edf_greenhall: cluster size m = " + std::to_string(m) + " must be >= 1");
+namespace detail::greenhall {
 
-    // Filter factor F = 1 (modified) or m (unmodified); stride factor S = m (overlapped) or 1.
+/// The algorithm of edf_greenhall for terms at any stride that divides m (edf_greenhall_strided explains
+/// why it holds there); `name` heads the error messages.
+inline double edf_at_stride(const char* name, int alpha, int d, std::int64_t m, std::int64_t n_phase, std::int64_t stride,
+                            bool modified) {
+    namespace gh = greenhall;
+    if (alpha < -2 || alpha > 2)
+        throw_invalid_argument(std::string(name) + ": alpha = " + std::to_string(alpha) +
+                               " is not a power-law exponent in [-2, 2] (2 white PM ... -2 random-walk FM)");
+    if (d != 2 && d != 3)
+        throw_invalid_argument(std::string(name) + ": d = " + std::to_string(d) +
+                               " must be 2 (Allan family) or 3 (Hadamard family)");
+    if (alpha + 2 * d <= 1)
+        throw_invalid_argument(std::string(name) + ": alpha + 2d = " + std::to_string(alpha + 2 * d) +
+                               " <= 1: the variance does not converge for this noise");
+    if (m < 1) throw_invalid_argument(std::string(name) + ": cluster size m = " + std::to_string(m) + " must be >= 1");
+    if (stride < 1 || stride > m || m % stride != 0)
+        throw_invalid_argument(std::string(name) + ": stride " + std::to_string(stride) + " must lie in [1, m] and divide m = " +
+                               std::to_string(m));
+    // Filter factor F = 1 (modified) or m (unmodified); stride factor S = m/stride (m overlapped, 1 not).
     const double md = static_cast<double>(m);
-    const double S = overlapping ? md : 1.0;
+    const double S = static_cast<double>(m / stride);
     const std::int64_t L = (modified ? m : 1) + m * d;  // filter length in phase samples, L = m/F + md
     if (n_phase < L)
-        detail::throw_invalid_argument("edf_greenhall: " + std::to_string(n_phase) +
-                                       " phase points are too few for m = " + std::to_string(m) + ", d = " +
-                                       std::to_string(d) + ": at least " + std::to_string(L) + " are needed");
+        throw_invalid_argument(std::string(name) + ": " + std::to_string(n_phase) + " phase points are too few for m = " +
+                               std::to_string(m) + ", d = " + std::to_string(d) + ": at least " + std::to_string(L) +
+                               " are needed");
     // Number of terms M = 1 + ⌊S(N − L)/m⌋, summation limit J = min(M, (d+1)S), r = M/S.
-    const std::int64_t M = overlapping ? n_phase - L + 1 : 1 + (n_phase - L) / m;
-    const std::int64_t J = std::min<std::int64_t>(M, (d + 1) * (overlapping ? m : 1));
+    const std::int64_t M = 1 + (n_phase - L) / stride;
+    const std::int64_t J = std::min<std::int64_t>(M, (d + 1) * (m / stride));
     const double Md = static_cast<double>(M);
     const double r = Md / S;
     const double jmax = static_cast<double>(gh::kJmax);
 
     // 1/edf = BasicSum / (M sz(0)²), the direct sum (eq. 13) truncated where sz vanishes or at J_max.
-    auto direct = [&](std::int64_t j, double terms, double stride, double f) {
+    auto direct = [&](std::int64_t j, double terms, double spacing, double f) {
         const double z0 = gh::sz(0.0, f, alpha, d);
-        return gh::basic_sum(j, terms, stride, f, alpha, d) / (terms * z0 * z0);
+        return gh::basic_sum(j, terms, spacing, f, alpha, d) / (terms * z0 * z0);
     };
 
     double inv_edf = 0.0;
@@ -257,6 +242,34 @@ inline double edf_greenhall(int alpha, int d, std::int64_t m, std::int64_t n_pha
     return 1.0 / inv_edf;
 }
 
+}  // namespace detail::greenhall
+
+/// Equivalent degrees of freedom of an Allan- or Hadamard-family variance estimate under power-law noise
+/// S_y(f) ∝ f^alpha, by the algorithm of Greenhall & Riley (2003) (its Cases 1–4, with J_max = 100).
+///
+/// | statistic | d | overlapping | modified |
+/// |-----------|---|-------------|----------|
+/// | ADEV      | 2 | false       | false    |
+/// | OADEV     | 2 | true        | false    |
+/// | MDEV, TDEV| 2 | true        | true     |
+/// | HDEV      | 3 | false       | false    |
+/// | OHDEV     | 3 | true        | false    |
+///
+/// @param alpha        noise exponent of S_y ∝ f^alpha: 2 white PM, 1 flicker PM, 0 white FM,
+///                     −1 flicker FM, −2 random-walk FM.
+/// @param d            order of the phase difference: 2 Allan family, 3 Hadamard family.
+/// @param m            cluster size (averaging factor), τ = m·τ0; m >= 1.
+/// @param n_phase      number of phase points N_x (rate data of N samples: N + 1). It must leave at
+///                     least one term: N_x >= L = m/F + m·d (F = 1 modified, F = m unmodified).
+/// @param overlapping  true for the fully overlapped estimators (stride τ0), false for stride τ.
+/// @param modified     true for the modified variances (MVAR, TVAR).
+/// @return the EDF, a positive real number (dimensionless).
+/// @throws allan::invalid_argument for alpha outside [−2, 2], d not 2 or 3, alpha + 2d <= 1 (the
+///         variance does not converge), m < 1, or too few points.
+inline double edf_greenhall(int alpha, int d, std::int64_t m, std::int64_t n_phase, bool overlapping, bool modified) {
+    return detail::greenhall::edf_at_stride("edf_greenhall", alpha, d, m, n_phase, overlapping || m < 1 ? 1 : m, modified);
+}
+
 /// Equivalent degrees of freedom of an unmodified Allan- or Hadamard-family variance whose terms are taken
 /// at every `stride`-th position: i = 0, s, 2s, … (1 <= s <= m, s dividing m), as OnlineAllan sums them
 /// above its exact limit. Stride 1 is the overlapping estimator and stride m the non-overlapping one, and
@@ -281,81 +294,7 @@ inline double edf_greenhall(int alpha, int d, std::int64_t m, std::int64_t n_pha
 /// @return the EDF (dimensionless).
 /// @throws allan::invalid_argument for the arguments edf_greenhall refuses and a stride that does not divide m.
 inline double edf_greenhall_strided(int alpha, int d, std::int64_t m, std::int64_t n_phase, std::int64_t stride) {
-    namespace gh = detail::greenhall;
-    if (alpha < -2 || alpha > 2)
-        detail::throw_invalid_argument("edf_greenhall_strided: alpha = " + std::to_string(alpha) +
-                                       " is not a power-law exponent in [-2, 2] (2 white PM ... -2 random-walk FM)");
-    if (d != 2 && d != 3)
-        detail::throw_invalid_argument("edf_greenhall_strided: d = " + std::to_string(d) +
-                                       " must be 2 (Allan family) or 3 (Hadamard family)");
-    if (m < 1) detail::throw_invalid_argument("edf_greenhall_strided: cluster size m = " + std::to_string(m) + " must be >= 1");
-    if (stride < 1 || stride > m || m % stride != 0)
-        detail::throw_invalid_argument("edf_greenhall_strided: stride " + std::to_string(stride) +
-                                       " must lie in [1, m] and divide m = " + std::to_string(m));
-    const std::int64_t L = 1 + m * d;  // filter length in phase samples (F = m)
-    if (n_phase < L)
-        detail::throw_invalid_argument("edf_greenhall_strided: " + std::to_string(n_phase) +
-                                       " phase points are too few for m = " + std::to_string(m) + ", d = " +
-                                       std::to_string(d) + ": at least " + std::to_string(L) + " are needed");
-    const double md = static_cast<double>(m);
-    const std::int64_t per_tau = m / stride;  // S, terms per τ
-    const double S = static_cast<double>(per_tau);
-    const std::int64_t M = 1 + (n_phase - L) / stride;
-    const std::int64_t J = std::min<std::int64_t>(M, (d + 1) * per_tau);
-    const double Md = static_cast<double>(M);
-    const double r = Md / S;
-    const double jmax = static_cast<double>(gh::kJmax);
-
-    auto direct = [&](std::int64_t j, double terms, double spacing, double f) {
-        const double z0 = gh::sz(0.0, f, alpha, d);
-        return gh::basic_sum(j, terms, spacing, f, alpha, d) / (terms * z0 * z0);
-    };
-
-    double inv_edf = 0.0;
-    if (alpha <= 0) {
-        // Case 2: white FM to random-walk FM.
-        if (J <= gh::kJmax) {
-            const double f = (m * (d + 1) <= gh::kJmax) ? md : gh::kInfiniteF;
-            inv_edf = direct(J, Md, S, f);
-        } else if (r >= d + 1) {
-            const gh::Coefficients a = gh::table2(alpha, d);
-            inv_edf = (a.c0 - a.c1 / r) / r;
-        } else {
-            const double z0 = gh::sz(0.0, gh::kInfiniteF, alpha, d);
-            inv_edf = gh::basic_sum(gh::kJmax, jmax, jmax / r, gh::kInfiniteF, alpha, d) / (jmax * z0 * z0);
-        }
-    } else if (alpha == 1) {
-        // Case 3: flicker PM, normalised by Table 3.
-        if (J <= gh::kJmax) {
-            inv_edf = direct(J, Md, S, md);
-        } else {
-            const gh::Coefficients b = gh::table3(d);
-            const double norm = b.c0 + b.c1 * std::log(md);
-            if (r >= d + 1) {
-                const gh::Coefficients a = gh::table2(alpha, d);
-                inv_edf = (a.c0 - a.c1 / r) / (r * norm * norm);
-            } else {
-                const double mp = jmax / r;
-                inv_edf = gh::basic_sum(gh::kJmax, jmax, mp, mp, alpha, d) / (jmax * norm * norm);
-            }
-        }
-    } else {
-        // Case 4: white PM, correlation only at lags that are multiples of τ.
-        const double K = std::ceil(r);
-        if (K <= d) {
-            const double c0 = gh::binomial(2 * d, d);
-            double s = 0.0;
-            for (int k = 1; k < static_cast<int>(K); ++k) {
-                const double ck = gh::binomial(2 * d, d - k);
-                s += (1.0 - k / r) * ck * ck;
-            }
-            inv_edf = (1.0 + 2.0 * s / (c0 * c0)) / Md;
-        } else {
-            const gh::Coefficients a = gh::table2(2, d);
-            inv_edf = (a.c0 - a.c1 / r) / Md;
-        }
-    }
-    return 1.0 / inv_edf;
+    return detail::greenhall::edf_at_stride("edf_greenhall_strided", alpha, d, m, n_phase, stride, false);
 }
 
 namespace detail {
