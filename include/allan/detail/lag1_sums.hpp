@@ -55,12 +55,15 @@ std::int64_t decimated_values(const PhaseSeries<Acc>& s, std::int64_t m) {
     return s.kind == DataKind::phase ? (s.points() - 1) / m + 1 : (s.points() - 1) / m;
 }
 
+// (−1)^i C(Q, i): the weights of a Q-th difference, Q <= 4.
+inline constexpr double difference_weights[5][5] = {
+    {1, 0, 0, 0, 0}, {1, -1, 0, 0, 0}, {1, -2, 1, 0, 0}, {1, -3, 3, -1, 0}, {1, -4, 6, -4, 1}};
+
 // The Q-th difference of p at j: Σ_i (−1)^i C(Q, i) p_{j+Q−i}, for one value or four lanes.
 template <int Q, class Acc, class Load>
 auto difference_of_points(Load load, std::int64_t j) {
-    constexpr Acc weights[5][5] = {{1, 0, 0, 0, 0}, {1, -1, 0, 0, 0}, {1, -2, 1, 0, 0}, {1, -3, 3, -1, 0}, {1, -4, 6, -4, 1}};
-    auto v = (load(j + Q) * weights[Q][0]).eval();
-    for (int i = 1; i <= Q; ++i) v += load(j + Q - i) * weights[Q][i];
+    auto v = load(j + Q).eval();
+    for (int i = 1; i <= Q; ++i) v += load(j + Q - i) * static_cast<Acc>(difference_weights[Q][i]);
     return v;
 }
 
@@ -96,9 +99,6 @@ void add_difference_sums(const Acc* p, std::int64_t count, std::int64_t lagged, 
 #if ALLAN_SIMD_X86
 // The same sums on double with AVX2+FMA: u for eight lanes from loads of p at offsets 0 … Q + 1, the
 // lagged products from u of lanes j and j + 1 (two overlapping loads), two accumulators each.
-inline constexpr double difference_weights[5][5] = {
-    {1, 0, 0, 0, 0}, {1, -1, 0, 0, 0}, {1, -2, 1, 0, 0}, {1, -3, 3, -1, 0}, {1, -4, 6, -4, 1}};
-
 // The Q-th difference of p minus c at j … j + 3 (a lambda would not inherit the target).
 template <int Q>
 __attribute__((target("avx2,fma"))) inline __m256d shifted_difference4(const double* p, std::int64_t j, __m256d c) {
