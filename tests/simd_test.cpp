@@ -19,6 +19,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -162,6 +163,61 @@ TEST_P(SimdPaths, EveryPathAndThreadCountAgreesWithPortableAndTheDefinition) {
 
 INSTANTIATE_TEST_SUITE_P(Data, SimdPaths, ::testing::Values(false, true),
                          [](const ::testing::TestParamInfo<bool>& data) { return data.param ? "Gaps" : "GapFree"; });
+
+// The phase x_k = Σ_{j<k} (y_j − ȳ), summed in long double.
+std::vector<long double> phase_of(const Eigen::VectorXd& y) {
+    long double mean = 0;
+    for (Eigen::Index k = 0; k < y.size(); ++k) mean += y(k);
+    mean /= static_cast<long double>(y.size());
+    std::vector<long double> x(static_cast<std::size_t>(y.size() + 1), 0.0L);
+    for (Eigen::Index k = 0; k < y.size(); ++k) {
+        const auto u = static_cast<std::size_t>(k);
+        x[u + 1] = x[u] + (y(k) - mean);
+    }
+    return x;
+}
+
+// Σ d² / (norm·m²·n) of the differences d of the given order with lag m over the phase x: the definition
+// of the overlapping Allan (order 2, norm 2) and Hadamard (order 3, norm 6) variances at τ0 = 1.
+double overlapping_from_phase(const std::vector<long double>& x, std::int64_t m, int order) {
+    const auto u = static_cast<std::size_t>(m);
+    long double sum = 0;
+    std::size_t terms = 0;
+    for (std::size_t i = 0; i + static_cast<std::size_t>(order) * u < x.size(); ++i, ++terms) {
+        const long double d = order == 2 ? x[i + 2 * u] - 2 * x[i + u] + x[i]
+                                         : x[i + 3 * u] - 3 * x[i + 2 * u] + 3 * x[i + u] - x[i];
+        sum += d * d;
+    }
+    return static_cast<double>(sum / ((order == 2 ? 2.0L : 6.0L) * static_cast<long double>(m) * m * terms));
+}
+
+TEST(SimdLargeClusters, FarWindowsGatheredInBlocksAgreeWithTheDefinition) {
+    // On series beyond 2^18 points the m from N/128 up run on gathered blocks (term_sums.hpp,
+    // gathered_sums): octave m (block stride 16384), decade m (stride 10000, not a power of two), and a
+    // list whose large m share no common stride (the chunked loop alone).
+    const Eigen::VectorXd y = series(false);
+    const std::vector<long double> x = phase_of(y);
+    const std::vector<std::pair<std::string, allan::TauGrid>> grids = {
+        {"octave", allan::TauGrid::octave()},
+        {"decade", allan::TauGrid::decade()},
+        {"no stride", allan::TauGrid::explicit_list({3, 9000, 9001, 250000})}};
+    for (const auto& [name, grid] : grids)
+        for (SimdPath path : allan::available_simd_paths())
+            for (unsigned threads : {1u, 3u}) {
+                allan::ScopedSimdPath scoped(path);
+                allan::ScopedThreads t(threads);
+                const auto none = allan::IntervalOptions::none();
+                const Curve oadev = allan::overlapping_avar(y, 1.0, grid, allan::DataKind::rate, none);
+                const Curve ohdev = allan::overlapping_hadamard_var(y, 1.0, grid, allan::DataKind::rate, none);
+                for (const auto& [curve, order] : {std::pair{&oadev, 2}, std::pair{&ohdev, 3}})
+                    for (const auto& p : curve->points) {
+                        if (p.m < 2000 && p.m != 3 && p.m != 1) continue;
+                        EXPECT_REL_NEAR(p.avar, overlapping_from_phase(x, p.m, order), 1e-9)
+                            << name << ", " << allan::to_string(path) << ", " << threads << " threads, order " << order
+                            << ", m = " << p.m;
+                    }
+            }
+}
 
 TEST(SimdPhaseData, EveryPathAgreesWithTheDefinitionOnPhaseData) {
     // Phase data take no cumulative sum: the mean removal and the term kernels alone.

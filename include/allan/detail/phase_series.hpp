@@ -90,11 +90,6 @@ struct PhaseSeries {
 constexpr std::int64_t samples_per_block = std::int64_t(1) << 16;
 constexpr std::int64_t min_blocks_per_thread = 4;
 
-/// Whether parallel_for(blocks, …, min_blocks_per_thread) would start threads.
-inline bool runs_in_parallel(std::int64_t blocks) {
-    return !inside_parallel_task() && threads() > 1 && blocks / min_blocks_per_thread >= 2;
-}
-
 /// The data as contiguous doubles when they are (the SIMD kernels read them in place), else nullptr.
 template <class Derived>
 const double* contiguous_doubles(const Eigen::DenseBase<Derived>& data) {
@@ -104,59 +99,59 @@ const double* contiguous_doubles(const Eigen::DenseBase<Derived>& data) {
     return nullptr;
 }
 
-/// Sum and count of the valid (non-NaN) samples; throws on an infinite one.
+/// The valid (non-NaN) samples of one block: their sum as a double-double hi + lo (Neumaier) and their
+/// count. An infinite sample makes hi non-finite.
+template <class Acc>
+struct BlockTotal {
+    Acc hi = 0, lo = 0;
+    std::int64_t valid = 0;
+};
+
 template <class Acc, class Derived>
-Acc sum_of_valid(const Eigen::DenseBase<Derived>& data, std::int64_t& missing) {
-    missing = 0;
-    const std::int64_t n = data.size();
+BlockTotal<Acc> block_total(const Eigen::DenseBase<Derived>& data, std::int64_t first, std::int64_t count) {
+    BlockTotal<Acc> t;
 #if ALLAN_SIMD_X86
     if constexpr (std::is_same_v<Acc, double>) {
         const double* y = contiguous_doubles(data);
         if (y != nullptr && simd_path() != SimdPath::portable) {
-            // One pass in fixed blocks: compensated lanes per block, blocks compensated in order.
-            const std::int64_t blocks = (n + samples_per_block - 1) / samples_per_block;
-            std::vector<double> sums(static_cast<std::size_t>(blocks));
-            std::vector<std::int64_t> nans(static_cast<std::size_t>(blocks));
-            parallel_for(
-                blocks,
-                [&](std::int64_t b) {
-                    const std::int64_t first = b * samples_per_block, count = std::min(samples_per_block, n - first);
-                    sums[static_cast<std::size_t>(b)] =
-                        simd::valid_sum_avx2(y + first, count, nans[static_cast<std::size_t>(b)]);
-                },
-                min_blocks_per_thread);
-            CompensatedSum<double> total;
-            std::int64_t nan_count = 0;
-            for (std::int64_t b = 0; b < blocks; ++b) {
-                total.add(sums[static_cast<std::size_t>(b)]);
-                nan_count += nans[static_cast<std::size_t>(b)];
-            }
-            // A non-finite sum means an infinite sample (or overflow): the loop below says which.
-            if (std::isfinite(total.value())) {
-                missing = nan_count;
-                return total.value();
-            }
+            std::int64_t nans = 0;
+            simd::valid_sum_avx2(y + first, count, t.hi, t.lo, nans);
+            t.valid = count - nans;
+            return t;
         }
     }
 #endif
-    CompensatedSum<Acc> total;
-    if (data.allFinite()) {
-        // Fast path: vectorised sums of short blocks, compensated across blocks.
-        constexpr std::int64_t block = 512;
-        for (std::int64_t b = 0; b < n; b += block)
-            total.add(data.derived().segment(b, std::min(block, n - b)).template cast<Acc>().sum());
-        return total.value();
-    }
-    for (std::int64_t k = 0; k < n; ++k) {
+    for (std::int64_t k = first; k < first + count; ++k) {
         const Acc v = static_cast<Acc>(data(k));
-        if (std::isnan(v))
-            ++missing;
-        else if (!std::isfinite(v))
-            throw_invalid_argument("sample " + std::to_string(k) + " (0-based) is infinite");
-        else
-            total.add(v);
+        if (std::isnan(v)) continue;
+        neumaier_add(t.hi, t.lo, v);
+        ++t.valid;
     }
-    return total.value();
+    return t;
+}
+
+/// The BlockTotal of each fixed block of samples_per_block samples, on the library's threads.
+template <class Acc, class Derived>
+std::vector<BlockTotal<Acc>> block_totals(const Eigen::DenseBase<Derived>& data) {
+    const std::int64_t n = data.size(), blocks = (n + samples_per_block - 1) / samples_per_block;
+    std::vector<BlockTotal<Acc>> totals(static_cast<std::size_t>(blocks));
+    parallel_for(
+        blocks,
+        [&](std::int64_t b) {
+            const std::int64_t first = b * samples_per_block;
+            totals[static_cast<std::size_t>(b)] = block_total<Acc>(data, first, std::min(samples_per_block, n - first));
+        },
+        min_blocks_per_thread);
+    return totals;
+}
+
+/// Throws for the first infinite sample, or, when there is none, for a sum beyond double's range.
+template <class Derived>
+[[noreturn]] void throw_non_finite_sum(const Eigen::DenseBase<Derived>& data) {
+    for (Eigen::Index k = 0; k < data.size(); ++k)
+        if (std::isinf(static_cast<double>(data(k))))
+            throw_invalid_argument("sample " + std::to_string(k) + " (0-based) is infinite");
+    throw_invalid_argument("the sum of the samples overflows: the data are too large for double arithmetic; rescale them");
 }
 
 /// One block of the cumulative sum: out[k] = off_hi + (off_lo + L_{k+1}) for k < count, with L the
@@ -197,54 +192,37 @@ void cumulative_block(const Eigen::DenseBase<Derived>& y, std::int64_t first, st
     total_lo = lo;
 }
 
-/// x_{k+1} = x_k + (y_k − mean), x_0 = 0, NaN samples adding nothing, in fixed blocks: each block's
-/// local running total (compensated), block offsets summed in order (compensated), so each x_k is
-/// nearly exact. Large series run the blocks on the library's threads: local totals in parallel, the
-/// offsets in order, the offsets added in parallel — the same bits as the one-thread single pass.
+/// x_{k+1} = x_k + (y_k − mean), x_0 = 0, NaN samples adding nothing, in the fixed blocks of
+/// block_totals: each block's local running total (compensated) from the block's offset, the centred
+/// total of the blocks before it, which the block totals give exactly as Σ (hi + lo) − mean·valid (the
+/// product split exactly by fma): so every block is independent, runs on any thread, and each x_k is
+/// nearly exact — the same bits for any thread count.
 template <class Acc, class Derived>
-void cumulative_sum(const Eigen::DenseBase<Derived>& y, Acc mean, Acc* x) {
-    const std::int64_t n = y.size();
-    const std::int64_t blocks = (n + samples_per_block - 1) / samples_per_block;
+void cumulative_sum(const Eigen::DenseBase<Derived>& y, Acc mean, const std::vector<BlockTotal<Acc>>& totals, Acc* x) {
+    const std::int64_t n = y.size(), blocks = static_cast<std::int64_t>(totals.size());
     x[0] = 0;
-    auto count_of = [&](std::int64_t b) { return std::min(samples_per_block, n - b * samples_per_block); };
+    std::vector<Acc> offsets(static_cast<std::size_t>(2 * blocks));
     Acc off_hi = 0, off_lo = 0;
-    auto advance = [&](Acc total_hi, Acc total_lo) {
-        neumaier_add(off_hi, off_lo, total_hi);
-        off_lo += total_lo;
-    };
-    if (!runs_in_parallel(blocks)) {
-        for (std::int64_t b = 0; b < blocks; ++b) {
-            Acc total_hi, total_lo;
-            cumulative_block(y, b * samples_per_block, count_of(b), mean, off_hi, off_lo, x + b * samples_per_block + 1,
-                             total_hi, total_lo);
-            advance(total_hi, total_lo);
-        }
-        return;
+    for (std::int64_t b = 0; b < blocks; ++b) {
+        const auto u = static_cast<std::size_t>(b);
+        offsets[2 * u] = off_hi;
+        offsets[2 * u + 1] = off_lo;
+        const BlockTotal<Acc>& t = totals[u];
+        const Acc valid = static_cast<Acc>(t.valid), product = mean * valid;
+        const Acc product_error = std::fma(mean, valid, -product);  // mean·valid = product + product_error exactly
+        const Acc centred = t.hi - product, back = centred - t.hi;
+        const Acc centred_error = (t.hi - (centred - back)) + (-product - back);  // Knuth's TwoSum remainder
+        neumaier_add(off_hi, off_lo, centred);
+        off_lo += centred_error + (t.lo - product_error);
     }
-    std::vector<Acc> totals(static_cast<std::size_t>(2 * blocks));
     parallel_for(
         blocks,
         [&](std::int64_t b) {
             const auto u = static_cast<std::size_t>(2 * b);
-            cumulative_block(y, b * samples_per_block, count_of(b), mean, Acc(0), Acc(0), x + b * samples_per_block + 1,
-                             totals[u], totals[u + 1]);
-        },
-        min_blocks_per_thread);
-    std::vector<Acc> offsets(static_cast<std::size_t>(2 * blocks));
-    for (std::int64_t b = 0; b < blocks; ++b) {
-        const auto u = static_cast<std::size_t>(2 * b);
-        offsets[u] = off_hi;
-        offsets[u + 1] = off_lo;
-        advance(totals[u], totals[u + 1]);
-    }
-    parallel_for(
-        blocks - 1,
-        [&](std::int64_t t) {
-            const std::int64_t b = t + 1;  // block 0 has offset 0
-            const auto u = static_cast<std::size_t>(2 * b);
-            const Acc hi = offsets[u], lo = offsets[u + 1];
-            Acc* out = x + b * samples_per_block + 1;
-            for (std::int64_t k = 0, c = count_of(b); k < c; ++k) out[k] = hi + (lo + out[k]);
+            const std::int64_t first = b * samples_per_block;
+            Acc total_hi, total_lo;
+            cumulative_block(y, first, std::min(samples_per_block, n - first), mean, offsets[u], offsets[u + 1],
+                             x + first + 1, total_hi, total_lo);
         },
         min_blocks_per_thread);
 }
@@ -274,15 +252,24 @@ PhaseSeries<Acc> make_phase_series(const Eigen::DenseBase<Derived>& data, double
     s.kind = kind;
     s.samples = n;
     if (gaps.policy == GapPolicy::tolerant && kind == DataKind::rate) s.min_valid = gaps.min_valid;
-    const Acc total = sum_of_valid<Acc>(data, s.missing);
-    const std::int64_t valid = n - s.missing;
+    const std::vector<BlockTotal<Acc>> totals = block_totals<Acc>(data);
+    CompensatedSum<Acc> sum;
+    std::int64_t valid = 0;
+    for (const BlockTotal<Acc>& t : totals) {
+        sum.add(t.hi);
+        sum.add(t.lo);
+        valid += t.valid;
+    }
+    if (!std::isfinite(static_cast<double>(sum.value()))) throw_non_finite_sum(data);
+    const Acc total = sum.value();
+    s.missing = n - valid;
     if (valid == 0) throw_invalid_argument("every sample is missing (NaN)");
     // Removing the mean first makes every result independent of a constant offset (DESIGN §2).
     const Acc mean = total / static_cast<Acc>(valid);
 
     s.x = WorkBuffer<Acc>(static_cast<std::size_t>(points));
     if (kind == DataKind::rate) {
-        cumulative_sum(data, mean, s.x.data());
+        cumulative_sum(data, mean, totals, s.x.data());
         s.to_variance = Acc(0.5);
         s.effective_samples = static_cast<double>(valid);
     } else {

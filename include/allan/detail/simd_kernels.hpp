@@ -8,6 +8,7 @@
 #include <allan/detail/compensated_sum.hpp>
 #include <allan/simd.hpp>
 
+#include <cstddef>
 #include <cstdint>
 
 #if ALLAN_SIMD_X86
@@ -120,6 +121,51 @@ inline double difference_squares_avx512(const double* x, std::int64_t m, std::in
     return order == 2 ? difference_squares_avx512<2>(x, m, count) : difference_squares_avx512<3>(x, m, count);
 }
 
+/// Octave chains m_k = 2^k·m0, k < G: x_{i+2m_k} is x_{i+m_{k+1}}, so one load per m and vector serves
+/// two terms, and the loop runs at the speed of the FMA units rather than of the loads. Adds
+/// Σ_{i<count} (x_{i+2m_k} − 2x_{i+m_k} + x_i)² to sums[k].
+template <std::size_t G>
+ALLAN_TARGET_AVX2 inline void octave_chain_squares_avx2(const double* x, std::int64_t m0, std::int64_t count, double* sums) {
+    const double* window[G + 1];  // window[k] = x + 2^k·m0
+    for (std::size_t k = 0; k <= G; ++k) window[k] = x + (m0 << k);
+    __m256d acc[G];
+    for (std::size_t k = 0; k < G; ++k) acc[k] = _mm256_setzero_pd();
+    const __m256d two = _mm256_set1_pd(2.0);
+    std::int64_t i = 0;
+    for (; i + 4 <= count; i += 4) {
+        const __m256d base = _mm256_loadu_pd(x + i);
+        __m256d near = _mm256_loadu_pd(window[0] + i);
+        for (std::size_t k = 0; k < G; ++k) {
+            const __m256d far = _mm256_loadu_pd(window[k + 1] + i);
+            const __m256d d = _mm256_fnmadd_pd(two, near, _mm256_add_pd(base, far));
+            acc[k] = _mm256_fmadd_pd(d, d, acc[k]);
+            near = far;
+        }
+    }
+    for (std::size_t k = 0; k < G; ++k) {
+        double tail = 0;
+        for (std::int64_t j = i; j < count; ++j) {
+            const double d = (window[k + 1][j] - 2.0 * window[k][j]) + x[j];
+            tail += d * d;
+        }
+        sums[k] += horizontal_sum(acc[k]) + tail;
+    }
+}
+
+/// octave_chain_squares_avx2 for a chain of g <= 8 cluster sizes.
+inline void octave_chain_squares_avx2(const double* x, std::int64_t m0, std::int64_t count, std::size_t g, double* sums) {
+    switch (g) {
+        case 1: return octave_chain_squares_avx2<1>(x, m0, count, sums);
+        case 2: return octave_chain_squares_avx2<2>(x, m0, count, sums);
+        case 3: return octave_chain_squares_avx2<3>(x, m0, count, sums);
+        case 4: return octave_chain_squares_avx2<4>(x, m0, count, sums);
+        case 5: return octave_chain_squares_avx2<5>(x, m0, count, sums);
+        case 6: return octave_chain_squares_avx2<6>(x, m0, count, sums);
+        case 7: return octave_chain_squares_avx2<7>(x, m0, count, sums);
+        default: return octave_chain_squares_avx2<8>(x, m0, count, sums);
+    }
+}
+
 /// The modified-variance term R2 − 2R1 + R0 at j, for the k-th range sums of m points
 /// R_k = (hi_{j+(k+1)m} − hi_{j+km}) + (lo_{j+(k+1)m} − lo_{j+km}) of a double-double prefix sum.
 ALLAN_TARGET_AVX2 inline __m256d range4(const double* hi, const double* lo, std::int64_t a, std::int64_t b) {
@@ -189,9 +235,10 @@ ALLAN_TARGET_AVX2 inline void two_sum_add(__m256d& s, __m256d& c, __m256d v) {
     s = t;
 }
 
-/// Σ of the non-NaN y_k (compensated) and the count of NaN ones. An infinite sample makes the sum
-/// non-finite, which the caller checks (phase_series.hpp).
-ALLAN_TARGET_AVX2 inline double valid_sum_avx2(const double* y, std::int64_t n, std::int64_t& nans) {
+/// Σ of the non-NaN y_k as sum + compensation (a double-double), and the count of NaN ones. An infinite
+/// sample makes the sum non-finite, which the caller checks (phase_series.hpp).
+ALLAN_TARGET_AVX2 inline void valid_sum_avx2(const double* y, std::int64_t n, double& sum, double& compensation,
+                                             std::int64_t& nans) {
     __m256d s0 = _mm256_setzero_pd(), c0 = s0, s1 = s0, c1 = s0;
     __m256i missing = _mm256_setzero_si256();  // −1 per NaN lane, summed
     std::int64_t k = 0;
@@ -213,7 +260,8 @@ ALLAN_TARGET_AVX2 inline double valid_sum_avx2(const double* y, std::int64_t n, 
     std::int64_t valid = 0;
     for (std::int64_t c : counts) valid -= c;
     nans = k - valid;
-    double sum = 0, compensation = 0;
+    sum = 0;
+    compensation = 0;
     for (double v : lanes) neumaier_add(sum, compensation, v);
     for (; k < n; ++k) {
         if (y[k] != y[k]) {
@@ -222,7 +270,6 @@ ALLAN_TARGET_AVX2 inline double valid_sum_avx2(const double* y, std::int64_t n, 
         }
         neumaier_add(sum, compensation, y[k]);
     }
-    return sum + compensation;
 }
 
 /// Inclusive prefix sums of the four lanes: (a, a+b, a+b+c, a+b+c+d).

@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 
 #include <algorithm>
+#include <numeric>
 #include <cstdint>
 #include <type_traits>
 #include <vector>
@@ -154,10 +155,130 @@ TermSum<Acc> sum_differences(const PhaseSeries<Acc>& s, std::int64_t m, std::int
     return r;
 }
 
+/// The m of `ms` whose terms run on gathered blocks (gathered_sums below): m >= s for the block stride
+/// s = gcd of those m, with s >= N_x/128 so that one gather of every s-th block fits in L2, on series
+/// longer than 2^18 points (below, every window already fits in cache). Returns s, 0 when none qualify.
+inline std::int64_t gathered_stride(const std::vector<std::int64_t>& ms, std::int64_t points) {
+    constexpr std::int64_t min_points = std::int64_t(1) << 18, max_blocks = 128;
+    if (points < min_points) return 0;
+    const std::int64_t least = (points + max_blocks - 1) / max_blocks;
+    std::int64_t s = 0;
+    for (std::int64_t m : ms)
+        if (m >= least) s = std::gcd(s, m);
+    return s >= least ? s : 0;
+}
+
+/// Σ of squared differences (order 2 or 3) for each m of `ms` (multiples of s): the far windows of
+/// large m are too far apart for any cache, and at power-of-two distances they also collide in the
+/// same cache sets. For each offset r < s (in steps of the block length), the blocks x[r + j·s …] for
+/// every j are copied into one contiguous buffer (one read of the series in all), and every term of
+/// those m whose first index lies in one of the blocks reads its other points from the same buffer:
+/// x_{i+k·m} sits k·m/s blocks further on. Tasks are fixed groups of r, combined in order.
+template <class Acc>
+std::vector<Acc> gathered_sums(const Acc* x, std::int64_t points, const std::vector<std::int64_t>& ms,
+                               std::int64_t s, int order) {
+    constexpr std::int64_t block = 256;  // 2 KiB of doubles
+    const std::int64_t step = std::min(block, s);
+    const std::int64_t blocks = (points + s - 1) / s;  // j = 0 … blocks − 1
+    const std::int64_t offsets = (s + step - 1) / step, offsets_per_task = 16;
+    const std::int64_t tasks = (offsets + offsets_per_task - 1) / offsets_per_task;
+    const std::size_t k = ms.size();
+    std::vector<Acc> partial(static_cast<std::size_t>(tasks) * k, Acc(0));  // task t, m j at t·k + j
+    parallel_for(
+        tasks,
+        [&](std::int64_t t) {
+            WorkBuffer<Acc> buffer(static_cast<std::size_t>(blocks * step));
+            Acc* sums = partial.data() + static_cast<std::size_t>(t) * k;
+            for (std::int64_t o = t * offsets_per_task; o < std::min(offsets, (t + 1) * offsets_per_task); ++o) {
+                const std::int64_t r = o * step, width = std::min(step, s - r);
+                for (std::int64_t j = 0; j < blocks; ++j) {
+                    const std::int64_t from = r + j * s, n = std::clamp<std::int64_t>(points - from, 0, width);
+                    Acc* to = buffer.data() + j * step;
+                    std::copy(x + from, x + from + n, to);
+                    std::fill(to + n, to + step, Acc(0));  // never summed: only terms inside the series are
+                }
+                // Block by block, every m on it: its first window stays in L1, and m's farthest window
+                // is the next m's middle one (octave grid).
+                for (std::int64_t j = 0; j < blocks; ++j) {
+                    const std::int64_t from = r + j * s;
+                    for (std::size_t q = 0; q < k; ++q) {
+                        const std::int64_t n = std::min(width, points - order * ms[q] - from);  // terms i < N_x − order·m
+                        if (n > 0) sums[q] += squared_differences(buffer.data() + j * step, ms[q] / s * step, n, order);
+                    }
+                }
+            }
+        },
+        1);
+    std::vector<Acc> out(k);
+    for (std::size_t q = 0; q < k; ++q) {
+        CompensatedSum<Acc> total;
+        for (std::int64_t t = 0; t < tasks; ++t) total.add(partial[static_cast<std::size_t>(t) * k + q]);
+        out[q] = total.value();
+    }
+    return out;
+}
+
+/// Where the SIMD path sums second differences of octave chains at once (simd_kernels.hpp,
+/// octave_chain_squares_avx2): for each j of `ms`, the length (<= 8) of the chain m_j, 2m_j, 4m_j, … that
+/// starts there (0 inside a chain), chains cut one after the other from the front; empty when no path does.
+template <class Acc>
+std::vector<std::size_t> octave_chains(const std::vector<std::int64_t>& ms, int order) {
+    std::vector<std::size_t> length;
+#if ALLAN_SIMD_X86
+    if (!std::is_same_v<Acc, double> || order != 2 || simd_path() != SimdPath::avx2) return length;
+    length.assign(ms.size(), 0);
+    for (std::size_t j = 0; j < ms.size();) {
+        std::size_t g = 1;
+        while (g < 8 && j + g < ms.size() && ms[j + g] == 2 * ms[j + g - 1]) ++g;
+        length[j] = g;
+        j += g;
+    }
+#else
+    (void)ms;
+    (void)order;
+#endif
+    return length;
+}
+
+/// Where the m of overlapping_sums_all are cut into groups, each a task of its own for every range of i:
+/// only for a short series (fewer than eight ranges, so its windows stay in cache) and many m (every τ),
+/// 16 groups of consecutive m with about equal terms, cut at chain starts. {0, ms.size()} otherwise.
+inline std::vector<std::size_t> groups_of_m(const std::vector<std::int64_t>& ms, const std::vector<std::size_t>& chains,
+                                            std::int64_t points, int order, std::int64_t ranges) {
+    constexpr std::size_t groups = 16;
+    std::vector<std::size_t> cut{0};
+    if (ranges < 8 && ms.size() >= 2 * groups) {
+        double total = 0;
+        for (std::int64_t m : ms) total += static_cast<double>(std::max<std::int64_t>(points - order * m, 0));
+        double so_far = 0;
+        for (std::size_t j = 0; j < ms.size(); ++j) {
+            const bool chain_start = chains.empty() || chains[j] > 0;
+            if (chain_start && j > cut.back() && so_far >= total * static_cast<double>(cut.size()) / groups) cut.push_back(j);
+            so_far += static_cast<double>(std::max<std::int64_t>(points - order * ms[j], 0));
+        }
+    }
+    cut.push_back(ms.size());
+    return cut;
+}
+
+/// Adds each m's Σ of squared second differences over `count` i from x to sums, for the octave chain of
+/// `length` m from m0 (only where octave_chains gave a chain).
+template <class Acc>
+void add_octave_chain(const Acc* x, std::int64_t m0, std::int64_t count, std::size_t length, Acc* sums) {
+#if ALLAN_SIMD_X86
+    if constexpr (std::is_same_v<Acc, double>) {
+        simd::octave_chain_squares_avx2(x, m0, count, length, sums);
+        return;
+    }
+#endif
+    for (std::size_t q = 0; q < length; ++q) sums[q] += squared_differences(x, m0 << q, count, 2);
+}
+
 /// Overlapping sums for every m at once (no gaps). Each m alone streams the whole series from memory;
 /// walking the series in short chunks and doing every m, in ascending order, on a chunk reads each
 /// window x[s + k] once per chunk where the m's share it (octave grid: 2m of one m is m of the next), and
-/// from L1 for the second use. Tasks are fixed groups of chunks, their sums combined in task order.
+/// from L1 for the second use. The largest m go through gathered_sums. Tasks are fixed groups of
+/// chunks, their sums combined in task order.
 template <class Acc>
 std::vector<TermSum<Acc>> overlapping_sums_all(const PhaseSeries<Acc>& s, const std::vector<std::int64_t>& ms,
                                                int order) {
@@ -165,27 +286,51 @@ std::vector<TermSum<Acc>> overlapping_sums_all(const PhaseSeries<Acc>& s, const 
     constexpr std::int64_t chunks_per_task = terms_per_task / chunk;
     const Acc* x = s.x.data();
     const std::int64_t points = s.points();
-    const std::size_t k = ms.size();
+    const std::int64_t stride = gathered_stride(ms, points);
+    std::vector<std::int64_t> near, far;  // the m summed in chunks, and on gathered blocks
+    for (std::int64_t m : ms) (stride > 0 && m >= stride ? far : near).push_back(m);
+    const std::size_t k = near.size();
+    const std::vector<std::size_t> chains = octave_chains<Acc>(near, order);
     const std::int64_t tasks = (points + terms_per_task - 1) / terms_per_task;
+    const std::vector<std::size_t> groups = groups_of_m(near, chains, points, order, tasks);
+    const auto group_count = static_cast<std::int64_t>(groups.size() - 1);
     std::vector<Acc> partial(static_cast<std::size_t>(tasks) * k, Acc(0));  // task t, m j at t·k + j
     parallel_for(
-        tasks,
-        [&](std::int64_t t) {
+        tasks * group_count,
+        [&](std::int64_t task) {
+            const std::int64_t t = task / group_count;  // the range of i; the group of m is task % group_count
+            const std::size_t from = groups[static_cast<std::size_t>(task % group_count)];
+            const std::size_t to = groups[static_cast<std::size_t>(task % group_count) + 1];
             Acc* sums = partial.data() + static_cast<std::size_t>(t) * k;
             const std::int64_t task_end = std::min(points, (t + 1) * terms_per_task);
             for (std::int64_t first = t * chunks_per_task * chunk; first < task_end; first += chunk) {
-                for (std::size_t j = 0; j < k; ++j) {
-                    const std::int64_t end = std::min(first + chunk, points - order * ms[j]);  // one past the last i
-                    if (end > first) sums[j] += squared_differences(x + first, ms[j], end - first, order);
+                for (std::size_t j = from; j < to;) {
+                    const std::size_t length = chains.empty() ? 1 : chains[j];
+                    if (length > 1 && first + chunk <= points - 2 * near[j + length - 1]) {
+                        add_octave_chain(x + first, near[j], chunk, length, sums + j);
+                        j += length;
+                        continue;
+                    }
+                    const std::int64_t end = std::min(first + chunk, points - order * near[j]);  // one past the last i
+                    if (end > first) sums[j] += squared_differences(x + first, near[j], end - first, order);
+                    ++j;
                 }
             }
         },
         min_tasks_per_thread);
-    std::vector<TermSum<Acc>> out(k);
-    for (std::size_t j = 0; j < k; ++j) {
+    const std::vector<Acc> far_sums = far.empty() ? std::vector<Acc>() : gathered_sums(x, points, far, stride, order);
+    std::vector<TermSum<Acc>> out(ms.size());
+    std::size_t next_near = 0, next_far = 0;
+    for (std::size_t q = 0; q < ms.size(); ++q) {
+        const std::int64_t n = std::max<std::int64_t>(points - order * ms[q], 0);
+        if (stride > 0 && ms[q] >= stride) {
+            out[q] = {far_sums[next_far++], n};
+            continue;
+        }
         CompensatedSum<Acc> total;
-        for (std::int64_t t = 0; t < tasks; ++t) total.add(partial[static_cast<std::size_t>(t) * k + j]);
-        out[j] = {total.value(), std::max<std::int64_t>(points - order * ms[j], 0)};
+        for (std::int64_t t = 0; t < tasks; ++t) total.add(partial[static_cast<std::size_t>(t) * k + next_near]);
+        out[q] = {total.value(), n};
+        ++next_near;
     }
     return out;
 }
