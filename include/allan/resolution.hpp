@@ -21,6 +21,8 @@
 ///    whose tolerance (0.5 % of q) the merging (1e-4 sd) could fill.
 /// Scale invariant: multiplying the series by any k multiplies the step by |k| and changes nothing else.
 
+#include <allan/parallel.hpp>
+
 #include <Eigen/Core>
 
 #include <algorithm>
@@ -75,59 +77,112 @@ inline double lattice_step(const std::vector<double>& level, double jitter) {
 /// half the merge distance keep each one's smallest and largest value; no level can break inside a
 /// bucket, so joining neighbouring buckets whose gap is at most `merge` gives the sorted rule's levels
 /// exactly. Empty when the buckets would outnumber half the samples (the caller sorts instead).
+/// Large series fill one set of buckets per thread over fixed slices of the samples, then take the
+/// extremes across sets: minima and maxima are exact, so the levels do not depend on the thread count.
 template <class Derived>
 std::vector<double> bucketed_levels(const Eigen::DenseBase<Derived>& x, std::int64_t samples, double low, double high,
                                     double merge) {
+    struct Extremes {
+        double smallest = std::numeric_limits<double>::infinity(), largest = -std::numeric_limits<double>::infinity();
+    };
     const double width = merge / 2;
     const double span = (high - low) / width;
     if (!(span < static_cast<double>(samples) / 2)) return {};
     const auto buckets = static_cast<std::size_t>(span) + 1;
-    std::vector<double> smallest(buckets, std::numeric_limits<double>::infinity());
-    std::vector<double> largest(buckets, -std::numeric_limits<double>::infinity());
-    for (Eigen::Index i = 0; i < x.size(); ++i) {
-        const auto value = static_cast<double>(x.derived().coeff(i));
-        if (!std::isfinite(value)) continue;
-        const std::size_t b = std::min(buckets - 1, static_cast<std::size_t>((value - low) / width));
-        smallest[b] = std::min(smallest[b], value);
-        largest[b] = std::max(largest[b], value);
-    }
+    // One set of buckets per thread while the sets stay small (16 MiB each), the samples cut in slices.
+    const std::int64_t n = x.size();
+    const std::int64_t sets = buckets <= (std::size_t(1) << 20) && n >= (std::int64_t(1) << 20)
+                                  ? std::max<std::int64_t>(1, std::min<std::int64_t>(threads(), 4))
+                                  : 1;
+    std::vector<std::vector<Extremes>> set(static_cast<std::size_t>(sets));
+    parallel_for(sets, [&](std::int64_t t) {
+        std::vector<Extremes>& bucket = set[static_cast<std::size_t>(t)];
+        bucket.resize(buckets);
+        for (Eigen::Index i = n * t / sets, end = n * (t + 1) / sets; i < end; ++i) {
+            const auto value = static_cast<double>(x.derived().coeff(i));
+            if (!std::isfinite(value)) continue;
+            Extremes& e = bucket[std::min(buckets - 1, static_cast<std::size_t>((value - low) / width))];
+            e.smallest = std::min(e.smallest, value);
+            e.largest = std::max(e.largest, value);
+        }
+    }, 1);
     std::vector<double> level;
     double previous = 0;
     for (std::size_t b = 0; b < buckets; ++b) {
-        if (!(smallest[b] <= largest[b])) continue;  // empty
-        if (level.empty() || smallest[b] - previous > merge) level.push_back(smallest[b]);
-        previous = largest[b];
+        Extremes e = set[0][b];
+        for (std::size_t t = 1; t < set.size(); ++t) {
+            e.smallest = std::min(e.smallest, set[t][b].smallest);
+            e.largest = std::max(e.largest, set[t][b].largest);
+        }
+        if (!(e.smallest <= e.largest)) continue;  // empty
+        if (level.empty() || e.smallest - previous > merge) level.push_back(e.smallest);
+        previous = e.largest;
     }
     return level;
 }
 
+/// Count, extremes and the sums Σ(v − c), Σ(v − c)² about the first finite value c of a slice.
+struct Moments {
+    std::int64_t count = 0;
+    double shift = 0, sum = 0, squares = 0;
+    double low = std::numeric_limits<double>::infinity(), high = -std::numeric_limits<double>::infinity();
+};
+
+template <class Derived>
+Moments moments(const Eigen::DenseBase<Derived>& x, Eigen::Index first, Eigen::Index end) {
+    Moments r;
+    for (Eigen::Index i = first; i < end; ++i) {
+        const auto value = static_cast<double>(x.derived().coeff(i));
+        if (!std::isfinite(value)) continue;
+        if (r.count++ == 0) r.shift = value;
+        const double d = value - r.shift;
+        r.sum += d;
+        r.squares += d * d;
+        r.low = std::min(r.low, value);
+        r.high = std::max(r.high, value);
+    }
+    return r;
+}
+
+/// Chan, Golub & LeVeque (1979): the moments of two slices combined, about a's shift.
+inline Moments combine(Moments a, const Moments& b) {
+    if (b.count == 0) return a;
+    if (a.count == 0) return b;
+    const double offset = b.shift - a.shift;  // b's values about a's shift: d + offset
+    const double nb = static_cast<double>(b.count);
+    a.squares += b.squares + 2 * offset * b.sum + nb * offset * offset;
+    a.sum += b.sum + nb * offset;
+    a.count += b.count;
+    a.low = std::min(a.low, b.low);
+    a.high = std::max(a.high, b.high);
+    return a;
+}
+
 }  // namespace detail::resolution
 
-/// The quantum of a series (the rule in this file's comment); NaN values are ignored. O(N) passes, plus a
-/// sort only when the values spread over more than N/2 merge distances.
+/// The quantum of a series (the rule in this file's comment); NaN values are ignored. Two O(N) passes on
+/// the library's threads, plus a sort only when the values spread over more than N/2 merge distances.
 /// @param x  the samples, in any unit u. @return the step in u, or quantum 0 when there is none.
 template <class Derived>
 Resolution detect_resolution(const Eigen::DenseBase<Derived>& x) {
     namespace dr = detail::resolution;
     using Scalar = typename Derived::Scalar;
     Resolution r;
-    // Two passes over the finite values: count, mean, extremes; then the sum of squares about the mean.
-    double sum = 0, low = std::numeric_limits<double>::infinity(), high = -low;
-    for (Eigen::Index i = 0; i < x.size(); ++i) {
-        const auto value = static_cast<double>(x.derived().coeff(i));
-        if (!std::isfinite(value)) continue;
-        ++r.samples;
-        sum += value;
-        low = std::min(low, value);
-        high = std::max(high, value);
-    }
+    // One pass over the finite values, in fixed slices on the library's threads: count, extremes, and the
+    // shifted sums that give the sd without a second pass.
+    constexpr Eigen::Index slice = Eigen::Index(1) << 16;
+    const Eigen::Index slices = (x.size() + slice - 1) / slice;
+    std::vector<dr::Moments> part(static_cast<std::size_t>(slices));
+    detail::parallel_for(slices, [&](std::int64_t k) {
+        part[static_cast<std::size_t>(k)] = dr::moments(x, k * slice, std::min(x.size(), (k + 1) * slice));
+    }, 4);
+    dr::Moments all;
+    for (const dr::Moments& m : part) all = dr::combine(all, m);
+    r.samples = all.count;
+    const double low = all.low, high = all.high;
     if (r.samples < dr::min_samples) return r;
-    const double mean = sum / static_cast<double>(r.samples);
-    double squares = 0;
-    for (Eigen::Index i = 0; i < x.size(); ++i) {
-        const auto value = static_cast<double>(x.derived().coeff(i));
-        if (std::isfinite(value)) squares += (value - mean) * (value - mean);
-    }
+    const double mean_offset = all.sum / static_cast<double>(r.samples);
+    const double squares = std::max(0.0, all.squares - mean_offset * all.sum);  // Σ(v − mean)²
     const double sd = std::sqrt(squares / static_cast<double>(r.samples - 1));
     if (!(sd > 0) || !std::isfinite(sd)) return r;  // constant (or overflowing): no step to speak of
     // A value's own rounding: a few ulps of the largest magnitude, in the data's scalar type.

@@ -155,18 +155,19 @@ TermSum<Acc> sum_differences(const PhaseSeries<Acc>& s, std::int64_t m, std::int
     return r;
 }
 
-/// The m of `ms` whose terms run on gathered blocks (gathered_sums below): m >= s for the block stride
-/// s = gcd of those m, with s >= N_x/128 so that one gather of every s-th block fits in L2, on series
-/// longer than 2^18 points (below, every window already fits in cache). Returns s, 0 when none qualify.
-inline std::int64_t gathered_stride(const std::vector<std::int64_t>& ms, std::int64_t points) {
+/// The block stride s of gathered_sums: the smallest power of two >= N_x/128, so that one gather of
+/// every s-th block fits in L2; the m that are multiples of s run there, on series longer than 2^18
+/// points (below, every window already fits in cache). 0 when no m can. A function of the length
+/// alone, so that each m's sum is the same whatever else was asked with it.
+inline std::int64_t gathered_stride(std::int64_t points) {
     constexpr std::int64_t min_points = std::int64_t(1) << 18, max_blocks = 128;
     if (points < min_points) return 0;
-    const std::int64_t least = (points + max_blocks - 1) / max_blocks;
-    std::int64_t s = 0;
-    for (std::int64_t m : ms)
-        if (m >= least) s = std::gcd(s, m);
-    return s >= least ? s : 0;
+    std::int64_t s = 1;
+    while (s * max_blocks < points) s *= 2;
+    return s;
 }
+
+inline bool gathered(std::int64_t m, std::int64_t stride) { return stride > 0 && m >= stride && m % stride == 0; }
 
 /// Σ of squared differences (order 2 or 3) for each m of `ms` (multiples of s): the far windows of
 /// large m are too far apart for any cache, and at power-of-two distances they also collide in the
@@ -218,25 +219,32 @@ std::vector<Acc> gathered_sums(const Acc* x, std::int64_t points, const std::vec
     return out;
 }
 
-/// Where the SIMD path sums second differences of octave chains at once (simd_kernels.hpp,
-/// octave_chain_squares_avx2): for each j of `ms`, the length (<= 8) of the chain m_j, 2m_j, 4m_j, … that
-/// starts there (0 inside a chain), chains cut one after the other from the front; empty when no path does.
+/// Whether m's second differences are summed by the octave-chain kernel (simd_kernels.hpp,
+/// octave_chain_squares_avx2): on the AVX2 path, every power of two, alone or in a chain, so that its
+/// sum has the same bits in any list.
+template <class Acc>
+bool on_chain_kernel(std::int64_t m, int order) {
+#if ALLAN_SIMD_X86
+    return std::is_same_v<Acc, double> && order == 2 && (m & (m - 1)) == 0 && simd_path() == SimdPath::avx2;
+#else
+    (void)m;
+    (void)order;
+    return false;
+#endif
+}
+
+/// For each j of `ms`, the length (<= 8) of the octave chain m_j, 2m_j, 4m_j, … on the chain kernel
+/// that starts there (0 inside a chain, 1 for an m alone or off the kernel), cut from the front.
 template <class Acc>
 std::vector<std::size_t> octave_chains(const std::vector<std::int64_t>& ms, int order) {
-    std::vector<std::size_t> length;
-#if ALLAN_SIMD_X86
-    if (!std::is_same_v<Acc, double> || order != 2 || simd_path() != SimdPath::avx2) return length;
-    length.assign(ms.size(), 0);
+    std::vector<std::size_t> length(ms.size(), 0);
     for (std::size_t j = 0; j < ms.size();) {
         std::size_t g = 1;
-        while (g < 8 && j + g < ms.size() && ms[j + g] == 2 * ms[j + g - 1]) ++g;
+        if (on_chain_kernel<Acc>(ms[j], order))
+            while (g < 8 && j + g < ms.size() && ms[j + g] == 2 * ms[j + g - 1]) ++g;
         length[j] = g;
         j += g;
     }
-#else
-    (void)ms;
-    (void)order;
-#endif
     return length;
 }
 
@@ -252,7 +260,7 @@ inline std::vector<std::size_t> groups_of_m(const std::vector<std::int64_t>& ms,
         for (std::int64_t m : ms) total += static_cast<double>(std::max<std::int64_t>(points - order * m, 0));
         double so_far = 0;
         for (std::size_t j = 0; j < ms.size(); ++j) {
-            const bool chain_start = chains.empty() || chains[j] > 0;
+            const bool chain_start = chains[j] > 0;
             if (chain_start && j > cut.back() && so_far >= total * static_cast<double>(cut.size()) / groups) cut.push_back(j);
             so_far += static_cast<double>(std::max<std::int64_t>(points - order * ms[j], 0));
         }
@@ -286,9 +294,9 @@ std::vector<TermSum<Acc>> overlapping_sums_all(const PhaseSeries<Acc>& s, const 
     constexpr std::int64_t chunks_per_task = terms_per_task / chunk;
     const Acc* x = s.x.data();
     const std::int64_t points = s.points();
-    const std::int64_t stride = gathered_stride(ms, points);
+    const std::int64_t stride = gathered_stride(points);
     std::vector<std::int64_t> near, far;  // the m summed in chunks, and on gathered blocks
-    for (std::int64_t m : ms) (stride > 0 && m >= stride ? far : near).push_back(m);
+    for (std::int64_t m : ms) (gathered(m, stride) ? far : near).push_back(m);
     const std::size_t k = near.size();
     const std::vector<std::size_t> chains = octave_chains<Acc>(near, order);
     const std::int64_t tasks = (points + terms_per_task - 1) / terms_per_task;
@@ -304,16 +312,19 @@ std::vector<TermSum<Acc>> overlapping_sums_all(const PhaseSeries<Acc>& s, const 
             Acc* sums = partial.data() + static_cast<std::size_t>(t) * k;
             const std::int64_t task_end = std::min(points, (t + 1) * terms_per_task);
             for (std::int64_t first = t * chunks_per_task * chunk; first < task_end; first += chunk) {
-                for (std::size_t j = from; j < to;) {
-                    const std::size_t length = chains.empty() ? 1 : chains[j];
-                    if (length > 1 && first + chunk <= points - 2 * near[j + length - 1]) {
-                        add_octave_chain(x + first, near[j], chunk, length, sums + j);
-                        j += length;
-                        continue;
+                for (std::size_t j = from; j < to; j += chains[j]) {
+                    // The chain's members whose terms fill the chunk go together, the others alone.
+                    std::size_t full = 0;
+                    while (full < chains[j] && first + chunk <= points - order * near[j + full]) ++full;
+                    if (full > 0 && on_chain_kernel<Acc>(near[j], order)) add_octave_chain(x + first, near[j], chunk, full, sums + j);
+                    for (std::size_t q = on_chain_kernel<Acc>(near[j], order) ? full : 0; q < chains[j]; ++q) {
+                        const std::int64_t m = near[j + q], end = std::min(first + chunk, points - order * m);  // one past the last i
+                        if (end <= first) continue;
+                        if (on_chain_kernel<Acc>(m, order))
+                            add_octave_chain(x + first, m, end - first, 1, sums + j + q);
+                        else
+                            sums[j + q] += squared_differences(x + first, m, end - first, order);
                     }
-                    const std::int64_t end = std::min(first + chunk, points - order * near[j]);  // one past the last i
-                    if (end > first) sums[j] += squared_differences(x + first, near[j], end - first, order);
-                    ++j;
                 }
             }
         },
@@ -323,7 +334,7 @@ std::vector<TermSum<Acc>> overlapping_sums_all(const PhaseSeries<Acc>& s, const 
     std::size_t next_near = 0, next_far = 0;
     for (std::size_t q = 0; q < ms.size(); ++q) {
         const std::int64_t n = std::max<std::int64_t>(points - order * ms[q], 0);
-        if (stride > 0 && ms[q] >= stride) {
+        if (gathered(ms[q], stride)) {
             out[q] = {far_sums[next_far++], n};
             continue;
         }
