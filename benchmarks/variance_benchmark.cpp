@@ -71,6 +71,20 @@ void BM_OverlappingAvarAllTaus(benchmark::State& state) {
         100000);
 }
 
+// White PM (the white samples as phase data): every B1 point of an all-τ grid points to PM, so R(n) runs at
+// every one and cannot stop early; intervals on (range 0 = 1) and off.
+void BM_OverlappingAvarAllTausPhase(benchmark::State& state) {
+    const allan::IntervalOptions intervals = state.range(0) ? allan::IntervalOptions{} : kNone;
+    run(state, [&](const Eigen::VectorXd& x) { return allan::overlapping_avar(x, 1.0, allan::TauGrid::all(), allan::DataKind::phase, intervals); },
+        100000);
+}
+
+// The default call on white PM phase data, octave grid: its share over BM_OverlappingAvarOctavePhase is the
+// noise identification's (R(n) at the two B1 rungs of 1e7 points, with no early stop).
+void BM_OverlappingAvarOctavePhaseWithIntervals(benchmark::State& state) {
+    run(state, [](const Eigen::VectorXd& x) { return allan::overlapping_avar(x, 1.0, allan::TauGrid::octave(), allan::DataKind::phase); });
+}
+
 // The default call without intervals on one SIMD path (range 1: portable, avx2, avx512) and thread count
 // (range 2): the dispatch and thread scaling of issue 16. A path the machine lacks is reported as skipped.
 void BM_OverlappingAvarOctavePath(benchmark::State& state) {
@@ -124,6 +138,8 @@ BENCHMARK(BM_OverlappingAvarOctaveWithIntervalsThreads)
     ->ArgNames({"n", "threads"})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OverlappingAvarAllTaus)->Arg(0)->Arg(1)->ArgNames({"intervals"})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OverlappingAvarAllTausPhase)->Arg(0)->Arg(1)->ArgNames({"intervals"})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OverlappingAvarOctavePhaseWithIntervals)->RangeMultiplier(10)->Range(100000, 10000000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OnePassFloor)->RangeMultiplier(10)->Range(100000, 10000000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_StatisticOctave)->ArgsProduct({{0, 1, 2, 3, 4, 5, 6}, {0, 1}})->Unit(benchmark::kMillisecond);
 

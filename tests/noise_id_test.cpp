@@ -1,15 +1,23 @@
 // Noise identification (noise_id.hpp) on simulated power-law noise of known type, and its fallback.
 // Stable32's own α on real data is checked in deviation_test.cpp.
 
+#include <allan/detail/modified_scan.hpp>
 #include <allan/noise_id.hpp>
+#include <allan/simd.hpp>
+#include <allan/parallel.hpp>
+#include <allan/simulate.hpp>
+#include <allan/variance.hpp>
 
 #include "support/random.hpp"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -124,6 +132,125 @@ TEST(NoiseIdLag1Sums, SlidingModifiedSumMatchesThePrefixSumForm) {
         const auto sliding = allan::detail::modified_sum_sliding(s, m);
         EXPECT_EQ(sliding.n, exact.n);
         EXPECT_NEAR(sliding.sum / exact.sum, 1.0, 1e-12) << "m = " << m;
+    }
+}
+
+// The fast running sum of R(n) (modified_scan.hpp) against the double-double prefix-sum form, on every SIMD
+// path: within its own error bound, the bound small, and an early stop summing exactly the first terms.
+TEST(NoiseIdRn, ScanSumIsWithinItsBoundOfThePrefixSumForm) {
+    Eigen::VectorXd drifting = gaussian_white(30011, 9);
+    for (Eigen::Index k = 0; k < drifting.size(); ++k) drifting(k) += 1e6 + 1e-3 * static_cast<double>(k);
+    const std::pair<const char*, Eigen::VectorXd> inputs[] = {{"white", gaussian_white(30011, 7)},
+                                                              {"offset and drift", drifting}};
+    for (allan::SimdPath path : allan::available_simd_paths()) {
+        const allan::ScopedSimdPath scoped(path);
+        for (const auto& [name, data] : inputs) {
+            for (DataKind kind : {DataKind::rate, DataKind::phase}) {
+                const auto s = allan::detail::make_phase_series<double>(data, 1.0, kind, allan::GapOptions::strict());
+                const allan::detail::PrefixSum<double> prefix(s.x.data(), s.points());
+                for (std::int64_t m : {1, 2, 3, 5, 17, 1000, 1001, 4095, 9000, 10003}) {
+                    SCOPED_TRACE(std::string(allan::to_string(path)) + ", " + name + ", " + allan::to_string(kind) +
+                                 ", m = " + std::to_string(m));
+                    const auto exact = allan::detail::sum_modified(s, prefix, m);
+                    const auto scan = allan::detail::modified_scan_sum(s, m);
+                    ASSERT_EQ(scan.total, exact.n);
+                    ASSERT_TRUE(scan.complete());
+                    EXPECT_LE(scan.relative_error, 1e-8);
+                    EXPECT_LE(std::abs(scan.sum / exact.sum - 1.0), std::max(scan.relative_error, 1e-15));
+                    // Stopped at half the sum: it ends on a block (4096 terms) and holds exactly those terms.
+                    const auto part = allan::detail::modified_scan_sum(s, m, 0.5 * exact.sum);
+                    if (exact.n <= 4096) continue;
+                    ASSERT_LT(part.terms, part.total);
+                    EXPECT_EQ(part.terms % 4096, 0);
+                    EXPECT_GE(part.sum, 0.5 * exact.sum);
+                    double direct = 0;  // Σ_{j<terms} t_j² from the prefix sums
+                    for (std::int64_t j = 0; j < part.terms; ++j) {
+                        const double t = prefix.range(j + 2 * m, j + 3 * m) - 2.0 * prefix.range(j + m, j + 2 * m) +
+                                         prefix.range(j, j + m);
+                        direct += t * t;
+                    }
+                    EXPECT_NEAR(part.sum / direct, 1.0, 1e-10);
+                }
+            }
+        }
+    }
+}
+
+// The R(n) verdict from the fast sum (with its early stop) is the verdict of the exact sums, wherever the fast
+// sum gives one, on every SIMD path, for the five power-law types at every m of the B1 region over many
+// seeds; and it gives one at almost every m.
+TEST(NoiseIdRn, FastVerdictIsTheExactVerdict) {
+    constexpr Eigen::Index n = 6000;
+    auto flicker = [](std::uint64_t seed) { return allan::simulate(allan::FlickerNoise{1.0}, 1.0, n, seed); };
+    const std::pair<const char*, DataKind> kinds[] = {{"white PM", DataKind::phase}, {"flicker PM", DataKind::phase},
+                                                     {"white FM", DataKind::rate}, {"flicker FM", DataKind::rate},
+                                                     {"random-walk FM", DataKind::rate}};
+    for (allan::SimdPath path : allan::available_simd_paths()) {
+        const allan::ScopedSimdPath scoped(path);
+        for (const auto& [name, kind] : kinds) {
+            const std::string type = name;
+            int decided = 0, asked = 0, stopped = 0;
+            std::map<int, int> verdicts;
+            for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+                Eigen::VectorXd data = type.find("flicker") == 0 ? flicker(seed) : gaussian_white(n, seed);
+                if (type == "random-walk FM") data = cumulative(data);
+                const auto s = allan::detail::make_phase_series<double>(data, 1.0, kind, allan::GapOptions::strict());
+                allan::detail::NoiseIdContext<double> context(s);
+                for (std::int64_t m = 1 + static_cast<std::int64_t>(seed % 3); 3 * m < s.points(); m += 3) {
+                    if (allan::detail::decimated_values(s, m) >= allan::detail::lag1_min_points ||
+                        (s.points() - 1) / m < allan::detail::b1_min_clusters)
+                        continue;
+                    const auto adev = context.overlapping_avar_terms(m);
+                    const int exact = allan::detail::rn_alpha_exact(context, m, adev);
+                    const int fast = allan::detail::rn_alpha_fast(s, m, adev);
+                    ++asked;
+                    if (fast == allan::detail::NoiseIdContext<double>::rn_undecided) continue;
+                    ++decided;
+                    ++verdicts[exact];
+                    const std::int64_t total = s.points() - 3 * m + 1;
+                    stopped += allan::detail::modified_scan_sum(s, m, allan::detail::rn_stop_sum(m, total, adev)).complete() ? 0 : 1;
+                    ASSERT_EQ(fast, exact) << allan::to_string(path) << ", " << name << ", seed " << seed << ", m = " << m;
+                }
+            }
+            SCOPED_TRACE(std::string(allan::to_string(path)) + ", " + name);
+            if (type == "white FM") {
+                EXPECT_GT(stopped, decided / 4);  // the early stop is taken, and agrees
+            }
+            EXPECT_GE(decided, asked * 99 / 100);
+            EXPECT_GT(asked, 2000);
+        }
+    }
+}
+
+// An all-τ curve (thousands of R(n) verdicts on both threads beside the lag-1 pass) is the same at 1 and 2
+// threads, bitwise, and every B1 point that R(n) decided agrees with the exact sums' verdict.
+TEST(NoiseIdRn, AllTauCurveDoesNotDependOnTheThreadCount) {
+    Eigen::VectorXd drifting = gaussian_white(12000, 13);  // white PM on a far offset and a drift
+    for (Eigen::Index k = 0; k < drifting.size(); ++k) drifting(k) += 1e7 + 10.0 * static_cast<double>(k);
+    for (int input = 0; input < 3; ++input) {
+        const DataKind kind = input == 0 ? DataKind::rate : DataKind::phase;
+        const Eigen::VectorXd data = input == 2 ? drifting : gaussian_white(12000, 11);
+        allan::Curve curves[2];
+        for (unsigned threads : {1u, 2u}) {
+            const allan::ScopedThreads scoped(threads);
+            curves[threads - 1] = allan::overlapping_avar(data, 1.0, allan::TauGrid::all(), kind);
+        }
+        ASSERT_EQ(curves[0].size(), curves[1].size());
+        for (std::size_t i = 0; i < curves[0].size(); ++i) {
+            EXPECT_EQ(curves[0][i].alpha, curves[1][i].alpha) << "m = " << curves[0][i].m;
+            EXPECT_EQ(curves[0][i].edf, curves[1][i].edf) << "m = " << curves[0][i].m;
+        }
+        const auto s = allan::detail::make_phase_series<double>(data, 1.0, kind, allan::GapOptions::strict());
+        allan::detail::NoiseIdContext<double> exact(s);
+        int checked = 0;
+        for (const allan::CurvePoint& p : curves[0]) {
+            if (p.alpha_method != NoiseIdMethod::b1_ratio || p.alpha < 0) continue;
+            allan::detail::TermSum<double> adev;
+            if (allan::detail::b1_mu(exact, p.m, true, adev) != -2) continue;
+            EXPECT_EQ(p.alpha, allan::detail::rn_alpha_exact(exact, p.m, adev)) << "m = " << p.m;
+            ++checked;
+        }
+        EXPECT_GT(checked, 300) << "input " << input;
     }
 }
 

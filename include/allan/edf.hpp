@@ -42,7 +42,8 @@ inline double binomial(int n, int k) {
 /// t^p·ln|t| with its limit 0 at t = 0.
 inline double power_log(double t, int p) {
     if (t == 0.0) return 0.0;
-    return std::pow(t, p) * std::log(std::abs(t));
+    // t·t is std::pow(t, 2) bitwise (both correctly rounded) at a fraction of the cost (flicker PM).
+    return (p == 2 ? t * t : std::pow(t, p)) * std::log(std::abs(t));
 }
 
 /// sw(t) of eq. (7): the generalised autocovariance kernel of S_y ∝ f^alpha, alpha = 2 … −4.
@@ -74,7 +75,14 @@ inline double sx(double t, double F, int alpha) {
 /// sz(t, F, alpha, d) of eq. (9): sx filtered by the d-th difference,
 /// Σ_{k=-d..d} (−1)^k C(2d, d+k) sx(t + k).
 inline double sz(double t, double F, int alpha, int d) {
+    // (−1)^k C(2d, d+k) for d = 1 … 3, k = −d … d: the products the loop below forms, exact integers, so
+    // the table gives the same sums bitwise (basic_sum calls sz up to 101 times per EDF).
+    static constexpr double weights[3][7] = {{-1, 2, -1}, {1, -4, 6, -4, 1}, {-1, 6, -15, 20, -15, 6, -1}};
     double s = 0.0;
+    if (d >= 1 && d <= 3) {
+        for (int k = -d; k <= d; ++k) s += weights[d - 1][k + d] * sx(t + k, F, alpha);
+        return s;
+    }
     for (int k = -d; k <= d; ++k) {
         const double sign = (k % 2 == 0) ? 1.0 : -1.0;
         s += sign * binomial(2 * d, d + k) * sx(t + k, F, alpha);

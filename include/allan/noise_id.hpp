@@ -32,10 +32,16 @@
 /// α is limited to −2 … 2: steeper noise is reported as −2.
 /// Cost (a curve of a gap-free series): the lag-1 sums of every m come from one chunked, threaded pass over
 /// the phase (detail/lag1_sums.hpp), each order of differencing only for the m that need it; B1 reuses the
-/// kernel's Allan sums, and R(n) runs without prefix arrays, one m per thread (prepare_noise_id).
+/// kernel's Allan sums and is computed once per m; R(n) comes from a running sum over the phase with a
+/// bound on its rounding (detail/modified_scan.hpp), one m per thread beside the lag-1 pass
+/// (prepare_noise_id), which stops as soon as its partial sum proves R(n) above both thresholds (white FM)
+/// and otherwise decides wherever R(n) lies farther than 1e-6 from a threshold; the rest (none in 13 000
+/// simulated cases) is decided from the exact sums. So the verdict is the exact sums' verdict at every m
+/// (rn_alpha_fast), and an all-τ grid of white FM sums about half the terms.
 
 #include <allan/curve.hpp>
 #include <allan/detail/lag1_sums.hpp>
+#include <allan/detail/modified_scan.hpp>
 #include <allan/detail/phase_series.hpp>
 #include <allan/detail/prefix_sum.hpp>
 #include <allan/detail/term_sums.hpp>
@@ -50,6 +56,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <type_traits>
 #include <vector>
 
 namespace allan {
@@ -268,29 +275,61 @@ public:
         return t;
     }
     void remember_overlapping_avar(std::int64_t m, const TermSum<Acc>& t) { avar_[m] = t; }
-    /// The modified Allan sums at m (B1's R(n) test), computed once; modified_tasks() prepares several at once.
+    /// The modified Allan sums at m (B1's R(n) test, exact), computed once.
     TermSum<Acc> modified_avar_terms(std::int64_t m) {
         const auto it = mvar_.find(m);
         if (it != mvar_.end()) return it->second;
         return mvar_[m] = modified_terms(m);
     }
-    /// Tasks that compute the modified sums of the m of `ms` not yet known, one m each, to run beside the
-    /// lag-1 pass; keep_modified() keeps their results once they have run.
-    std::vector<std::function<void()>> modified_tasks(const std::vector<std::int64_t>& ms) {
+
+    /// B1's verdict at m, kept: μ (or b1_undecided) and the Allan sums it used.
+    struct B1 {
+        int mu = 0;
+        TermSum<Acc> adev_terms;
+    };
+    const B1* b1(std::int64_t m, bool overlapping) const {
+        const auto it = b1_.find(key(m, 0, overlapping));
+        return it == b1_.end() ? nullptr : &it->second;
+    }
+    const B1& remember_b1(std::int64_t m, bool overlapping, const B1& b) { return b1_[key(m, 0, overlapping)] = b; }
+
+    /// R(n)'s α at m (2, 1 or 0), kept; rn_undecided when the fast sum could not decide it.
+    static constexpr int rn_undecided = -99;
+    const int* rn_alpha(std::int64_t m, bool overlapping) const {
+        const auto it = rn_.find(key(m, 0, overlapping));
+        return it == rn_.end() ? nullptr : &it->second;
+    }
+    void remember_rn_alpha(std::int64_t m, bool overlapping, int alpha) { rn_[key(m, 0, overlapping)] = alpha; }
+
+    /// Tasks that make the R(n) verdicts of the m of `ms` from the fast sums, one m each, to run beside the
+    /// lag-1 pass (`decide(m, adev_terms)` gives the verdict or rn_undecided); keep_rn_alpha() keeps them.
+    template <class Decide>
+    std::vector<std::function<void()>> rn_tasks(const std::vector<std::int64_t>& ms, bool overlapping, Decide decide) {
         pending_.clear();
         for (std::int64_t m : ms)
-            if (!s_.has_gaps() && mvar_.find(m) == mvar_.end() && std::find(pending_.begin(), pending_.end(), m) == pending_.end())
+            if (!rn_alpha(m, overlapping) && b1(m, overlapping) &&
+                std::find(pending_.begin(), pending_.end(), m) == pending_.end())
                 pending_.push_back(m);
-        pending_sums_.assign(pending_.size(), TermSum<Acc>());
-        if (!pending_.empty() && uses_prefix()) prefix();  // built once, before the tasks share it
+        pending_alpha_.assign(pending_.size(), rn_undecided);
+        pending_overlapping_ = overlapping;
         std::vector<std::function<void()>> tasks;
         for (std::size_t j = 0; j < pending_.size(); ++j)
-            tasks.emplace_back([this, j] { pending_sums_[j] = modified_terms(pending_[j]); });
+            tasks.emplace_back([this, j, overlapping, decide] {
+                pending_alpha_[j] = decide(pending_[j], b1(pending_[j], overlapping)->adev_terms);
+            });
         return tasks;
     }
-    void keep_modified() {
-        for (std::size_t j = 0; j < pending_.size(); ++j) mvar_[pending_[j]] = pending_sums_[j];
+    /// Keeps the verdicts the tasks made, and returns the m they left undecided.
+    std::vector<std::int64_t> keep_rn_alpha() {
+        std::vector<std::int64_t> undecided;
+        for (std::size_t j = 0; j < pending_.size(); ++j) {
+            if (pending_alpha_[j] != rn_undecided)
+                remember_rn_alpha(pending_[j], pending_overlapping_, pending_alpha_[j]);
+            else
+                undecided.push_back(pending_[j]);
+        }
         pending_.clear();
+        return undecided;
     }
 
 private:
@@ -307,8 +346,11 @@ private:
     std::map<std::int64_t, NoiseId> rungs_;
     std::map<std::pair<std::int64_t, int>, Lag1Sums<Acc>> lag1_;
     std::map<std::int64_t, TermSum<Acc>> avar_, mvar_;
+    std::map<std::int64_t, B1> b1_;
+    std::map<std::int64_t, int> rn_;
     std::vector<std::int64_t> pending_;
-    std::vector<TermSum<Acc>> pending_sums_;
+    std::vector<int> pending_alpha_;
+    bool pending_overlapping_ = true;
 };
 
 /// Riley & Greenhall 2004 on a gap-free series, from the context's sums: the same rule as lag1_noise_id.
@@ -335,38 +377,136 @@ NoiseId lag1_noise_id(NoiseIdContext<Acc>& context, std::int64_t m, int dmax) {
 inline constexpr int b1_undecided = 99;
 
 /// Barnes' B1 ratio at m and the exponent μ of σ²(τ) ∝ τ^μ it points to (1, 0, −1 or −2; b1_undecided);
-/// `adev_terms` receives the Allan sums it used.
+/// `adev_terms` receives the Allan sums it used. Kept in the context: each m is computed once per curve.
 template <class Acc>
 int b1_mu(NoiseIdContext<Acc>& context, std::int64_t m, bool overlapping, TermSum<Acc>& adev_terms) {
-    const PhaseSeries<Acc>& s = context.series();
-    // Cluster averages (in x units per cluster) for the standard variance; AVAR of the same clusters.
-    const std::int64_t clusters = (s.points() - 1) / m;
-    std::vector<double> y;
-    for (std::int64_t k = 0; k < clusters; ++k) {
-        bool usable = s.span_valid(k * m, m);
-        const Acc sum = s.tolerant() ? s.cluster_sum(k * m, m, usable)
-                                     : s.x[static_cast<std::size_t>((k + 1) * m)] - s.x[static_cast<std::size_t>(k * m)];
-        if (usable) y.push_back(static_cast<double>(sum));
+    if (const auto* known = context.b1(m, overlapping)) {
+        adev_terms = known->adev_terms;
+        return known->mu;
     }
+    const PhaseSeries<Acc>& s = context.series();
+    typename NoiseIdContext<Acc>::B1 b;
     // Stable32 takes the non-overlapping Allan variance for ADEV and the overlapping one for every other
     // statistic: any other choice changes α at the largest τ of the GPS 1PPS or the TIC set.
-    adev_terms = overlapping ? context.overlapping_avar_terms(m) : sum_differences(s, m, m, 2);
-    if (y.size() < 2 || adev_terms.n == 0 || !(adev_terms.sum > 0)) return b1_undecided;
+    b.adev_terms = overlapping ? context.overlapping_avar_terms(m) : sum_differences(s, m, m, 2);
+    adev_terms = b.adev_terms;
+    b.mu = b1_undecided;
+    // Cluster averages (in x units per cluster) for the standard variance, in two passes over the clusters
+    // (their mean, then the squares about it) rather than a stored copy.
+    const std::int64_t clusters = (s.points() - 1) / m;
+    auto for_each_cluster = [&](auto&& use) {
+        for (std::int64_t k = 0; k < clusters; ++k) {
+            bool usable = s.span_valid(k * m, m);
+            const Acc sum = s.tolerant() ? s.cluster_sum(k * m, m, usable)
+                                         : s.x[static_cast<std::size_t>((k + 1) * m)] - s.x[static_cast<std::size_t>(k * m)];
+            if (usable) use(static_cast<double>(sum));
+        }
+    };
     double mean = 0;
-    for (double v : y) mean += v;
-    mean /= static_cast<double>(y.size());
+    std::int64_t count = 0;
+    for_each_cluster([&](double v) { mean += v, ++count; });
+    if (count < 2 || adev_terms.n == 0 || !(adev_terms.sum > 0)) return context.remember_b1(m, overlapping, b).mu;
+    mean /= static_cast<double>(count);
     double var = 0;
-    for (double v : y) var += (v - mean) * (v - mean);
-    var /= static_cast<double>(y.size() - 1);
+    for_each_cluster([&](double v) { var += (v - mean) * (v - mean); });
+    var /= static_cast<double>(count - 1);
     const double avar = static_cast<double>(adev_terms.sum) / (2.0 * static_cast<double>(adev_terms.n));
     const double b1 = var / avar;
-    const double n = static_cast<double>(y.size());
+    const double n = static_cast<double>(count);
 
     // μ = 1 (α −2), 0 (α −1), −1 (α 0), −2 (α 1 or 2); B1 grows with μ; boundaries at geometric means.
     const int mus[] = {1, 0, -1, -2};
+    b.mu = -2;
     for (int i = 0; i < 3; ++i)
-        if (b1 > std::sqrt(b1_expected(n, mus[i]) * b1_expected(n, mus[i + 1]))) return mus[i];
-    return -2;
+        if (b1 > std::sqrt(b1_expected(n, mus[i]) * b1_expected(n, mus[i + 1]))) {
+            b.mu = mus[i];
+            break;
+        }
+    return context.remember_b1(m, overlapping, b).mu;
+}
+
+/// R(n)'s thresholds at m: below `white` white PM (α 2), below `flicker` flicker PM (α 1), else white FM (α 0)
+/// (the boundaries at the geometric means of the expected values; white FM has R(n) = 1/2).
+struct RnThresholds {
+    double white, flicker;
+    int alpha(double rn) const { return rn < white ? 2 : rn < flicker ? 1 : 0; }
+};
+inline RnThresholds rn_thresholds(std::int64_t m) {
+    const double md = static_cast<double>(m);
+    const double flicker = rn_expected_flicker_pm(md);
+    return {std::sqrt(rn_expected_white_pm(md) * flicker), std::sqrt(flicker * 0.5)};
+}
+
+/// R(n) = MVAR/AVAR from the modified sums and the Allan sums at m.
+template <class Acc>
+double rn_ratio(double modified_sum, std::int64_t modified_terms, const TermSum<Acc>& adev_terms, std::int64_t m) {
+    const double md = static_cast<double>(m);
+    return (modified_sum / (md * md * static_cast<double>(modified_terms))) /
+           (static_cast<double>(adev_terms.sum) / static_cast<double>(adev_terms.n));
+}
+
+/// R(n)'s α from the exact modified sums (NIST SP 1065 eq. 15), computed once per m.
+template <class Acc>
+int rn_alpha_exact(NoiseIdContext<Acc>& context, std::int64_t m, const TermSum<Acc>& adev_terms) {
+    const TermSum<Acc> mo = context.modified_avar_terms(m);
+    if (mo.n == 0) return 2;
+    return rn_thresholds(m).alpha(rn_ratio(static_cast<double>(mo.sum), mo.n, adev_terms, m));
+}
+
+/// The relative rounding error the exact sums may have for the fast verdict to stand (rn_alpha_fast).
+inline constexpr double rn_exact_tolerance = 8e-7;
+/// The relative error bound the fast sum must meet, and the distance it must keep from a threshold.
+inline constexpr double rn_fast_tolerance = 1e-7;
+inline constexpr double rn_margin = 1e-6;
+
+/// R(n)'s α from the fast running sum (modified_scan.hpp), gap-free double series only: the same verdict as
+/// rn_alpha_exact, or rn_undecided. The verdict is a step function of R(n) that falls as R(n) grows. The scan
+/// stops once its partial sum (a lower bound) puts R(n) above both thresholds by the margin: α = 0. A finished
+/// scan decides when R(n) lies farther than the margin from each threshold. Both need the scan's own bound
+/// <= 1e-7; then the exact sum, were its rounding error below 8e-7 relative (it is below 1e-9 for any series
+/// of up to 2^30 points: double-double prefix sums, or the sliding sum), would fall on the same side of every
+/// threshold. A verdict the scan cannot make (R(n) within 1e-6 of a threshold) is left to the exact sums.
+/// R(n) above which the verdict is white FM beyond doubt, and the Σt² of `total` terms that reaches a little
+/// more (the scan's stop, so that rn_alpha_fast's check passes where it stops).
+inline double rn_above(std::int64_t m) {
+    const RnThresholds thresholds = rn_thresholds(m);
+    return std::max(thresholds.white, thresholds.flicker) * (1.0 + rn_margin);
+}
+inline double rn_stop_sum(std::int64_t m, std::int64_t total, const TermSum<double>& adev_terms) {
+    const double md = static_cast<double>(m);
+    return rn_above(m) * (1.0 + 4.0 * rn_fast_tolerance) * md * md * static_cast<double>(total) *
+           (adev_terms.sum / static_cast<double>(adev_terms.n));
+}
+
+/// `max_abs_x`: max |x_k| when the caller has it (modified_scan_sum), else −1.
+inline int rn_alpha_fast(const PhaseSeries<double>& s, std::int64_t m, const TermSum<double>& adev_terms,
+                         double max_abs_x = -1) {
+    const RnThresholds thresholds = rn_thresholds(m);
+    const std::int64_t total = s.points() - 3 * m + 1;
+    if (total <= 0) return 2;  // no modified term: as rn_alpha_exact
+    const double above = rn_above(m);
+    ModifiedScan scan = modified_scan_sum(s, m, rn_stop_sum(m, total, adev_terms), false, max_abs_x);
+    // The bound from max |x| is loose where the phase drifts far (its steps are much smaller than x): gather them.
+    if (!(scan.relative_error <= rn_fast_tolerance) && max_abs_x >= 0)
+        scan = modified_scan_sum(s, m, rn_stop_sum(m, total, adev_terms));
+    if (!(scan.relative_error <= rn_fast_tolerance)) return NoiseIdContext<double>::rn_undecided;
+    const double rn = rn_ratio(scan.sum, total, adev_terms, m);  // of the partial sum when stopped early
+    if (!scan.complete()) return rn * (1.0 - rn_fast_tolerance) >= above ? 0 : NoiseIdContext<double>::rn_undecided;
+    for (double threshold : {thresholds.white, thresholds.flicker})
+        if (!(std::abs(rn - threshold) > rn_margin * threshold)) return NoiseIdContext<double>::rn_undecided;
+    return thresholds.alpha(rn);
+}
+
+/// R(n)'s α at m: kept, else the fast verdict, else the exact one.
+template <class Acc>
+int rn_alpha(NoiseIdContext<Acc>& context, std::int64_t m, bool overlapping, const TermSum<Acc>& adev_terms) {
+    if (const int* known = context.rn_alpha(m, overlapping)) return *known;
+    int alpha = NoiseIdContext<Acc>::rn_undecided;
+    if constexpr (std::is_same_v<Acc, double>)
+        if (!context.series().has_gaps()) alpha = rn_alpha_fast(context.series(), m, adev_terms);
+    if (alpha == NoiseIdContext<Acc>::rn_undecided) alpha = rn_alpha_exact(context, m, adev_terms);
+    context.remember_rn_alpha(m, overlapping, alpha);
+    return alpha;
 }
 
 template <class Acc>
@@ -380,19 +520,10 @@ NoiseId b1_noise_id(NoiseIdContext<Acc>& context, std::int64_t m, bool overlappi
         id.alpha = -mu - 1;
         return id;
     }
-    // White or flicker PM: R(n) = MVAR/AVAR at this m, boundary at the geometric mean.
-    const TermSum<Acc> mo = context.modified_avar_terms(m);
-    if (mo.n == 0) {
-        id.alpha = 2;
-        return id;
-    }
-    const double md = static_cast<double>(m);
-    const double rn = (static_cast<double>(mo.sum) / (md * md * static_cast<double>(mo.n))) /
-                      (static_cast<double>(adev_terms.sum) / static_cast<double>(adev_terms.n));
-    // Beyond flicker PM, R(n) says FM (white FM has R(n) = 1/2): B1 was misled by its few points, and α is
-    // taken as white FM, the middle of the FM types. This reproduces Stable32 on the GPS and pink sets.
-    const double flicker = rn_expected_flicker_pm(md);
-    id.alpha = rn < std::sqrt(rn_expected_white_pm(md) * flicker) ? 2 : rn < std::sqrt(flicker * 0.5) ? 1 : 0;
+    // White or flicker PM: R(n) = MVAR/AVAR at this m. Beyond flicker PM, R(n) says FM: B1 was misled by
+    // its few points, and α is taken as white FM, the middle of the FM types. This reproduces Stable32 on
+    // the GPS and pink sets.
+    id.alpha = rn_alpha(context, m, overlapping, adev_terms);
     return id;
 }
 
@@ -443,9 +574,10 @@ NoiseId identify_noise(NoiseIdContext<Acc>& context, std::int64_t m, int dmax, b
     return id;
 }
 
-/// Before the points of a curve: the lag-1 sums of every m in one pass, and the modified sums of the m
-/// whose B1 ratio points to PM (R(n) decides there), one m per thread. Gap-free series only; what it
-/// computes is what identify_noise would compute at each m, so results do not change.
+/// Before the points of a curve: the lag-1 sums of every m in one pass, and the R(n) verdicts of the m
+/// whose B1 ratio points to PM, from the fast sums, one m per thread beside that pass (the few the fast sums
+/// leave undecided then from the exact sums). Gap-free series only; what it computes is what identify_noise
+/// would compute at each m, so results do not change.
 template <class Acc>
 void prepare_noise_id(NoiseIdContext<Acc>& context, const std::vector<std::int64_t>& ms, int dmax, bool overlapping) {
     const PhaseSeries<Acc>& s = context.series();
@@ -456,8 +588,17 @@ void prepare_noise_id(NoiseIdContext<Acc>& context, const std::vector<std::int64
         TermSum<Acc> adev_terms;
         if (b1_mu(context, m, overlapping, adev_terms) == -2) pm.push_back(m);
     }
-    context.prepare_lag1(ms, dmax, context.modified_tasks(pm));
-    context.keep_modified();
+    std::vector<std::function<void()>> tasks;
+    if constexpr (std::is_same_v<Acc, double>) {
+        // Many verdicts (an all-τ grid): max |x| once, so that the scans need not gather their step sizes.
+        const double max_abs_x = pm.size() >= 16 ? ConstMap<double>(s.x.data(), s.points()).cwiseAbs().maxCoeff() : -1.0;
+        tasks = context.rn_tasks(pm, overlapping, [&s, max_abs_x](std::int64_t m, const TermSum<double>& adev_terms) {
+            return rn_alpha_fast(s, m, adev_terms, max_abs_x);
+        });
+    }
+    context.prepare_lag1(ms, dmax, tasks);
+    for (std::int64_t m : context.keep_rn_alpha())
+        context.remember_rn_alpha(m, overlapping, rn_alpha_exact(context, m, context.b1(m, overlapping)->adev_terms));
 }
 
 }  // namespace detail
