@@ -95,13 +95,16 @@ std::vector<double> bucketed_levels(const Eigen::DenseBase<Derived>& x, std::int
                                   ? std::max<std::int64_t>(1, std::min<std::int64_t>(threads(), 4))
                                   : 1;
     std::vector<std::vector<Extremes>> set(static_cast<std::size_t>(sets));
+    // A product for the quotient: a bucket may then span a few ulps more than `width`, and the join of
+    // neighbours works on the values themselves, so the levels are still exact.
+    const double per_width = 1 / width;
     parallel_for(sets, [&](std::int64_t t) {
         std::vector<Extremes>& bucket = set[static_cast<std::size_t>(t)];
         bucket.resize(buckets);
         for (Eigen::Index i = n * t / sets, end = n * (t + 1) / sets; i < end; ++i) {
             const auto value = static_cast<double>(x.derived().coeff(i));
             if (!std::isfinite(value)) continue;
-            Extremes& e = bucket[std::min(buckets - 1, static_cast<std::size_t>((value - low) / width))];
+            Extremes& e = bucket[std::min(buckets - 1, static_cast<std::size_t>((value - low) * per_width))];
             e.smallest = std::min(e.smallest, value);
             e.largest = std::max(e.largest, value);
         }
