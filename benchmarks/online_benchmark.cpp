@@ -1,9 +1,12 @@
 // Streaming Allan variance (online_allan.hpp): samples pushed per second at the default exact limit
-// M = 4096 on the octave grid (intervals on; curve() once at the end), and `allan dev --stream` end to end
-// on a 3e7-sample .f64 file (wall time of the command, as a user runs it).
+// M = 4096 on the octave grid (intervals on; curve() once at the end), its block kernels
+// (detail/online_kernels.hpp) on the SIMD path simd.hpp picks (ALLAN_SIMD=portable for the baseline), and
+// `allan dev --stream` end to end on a 3e7-sample .f64 file (wall time of the command, as a user runs it).
 // Reproduce: cmake -B build/bench -DALLAN_BUILD_BENCHMARKS=ON && cmake --build build/bench --target online_benchmark
 //            && build/bench/benchmarks/online_benchmark
 
+#include <allan/detail/online_kernels.hpp>
+#include <allan/detail/term_sums.hpp>
 #include <allan/online_allan.hpp>
 
 #include "white_samples.hpp"
@@ -34,6 +37,43 @@ void BM_OnlinePush(benchmark::State& state) {
     state.SetItemsProcessed(state.iterations() * y.size());
 }
 BENCHMARK(BM_OnlinePush)->Args({1 << 24, 1 << 17})->Args({1 << 24, 1})->Unit(benchmark::kMillisecond);
+
+// The block kernels behind it, on one level-0 block (16384 terms after a history of 2M = 8192 points), in
+// samples per second: the 13 octave sizes m = 1 … 4096 as two chains (7 and 6 sizes, one pass each)
+// against the one-m-at-a-time kernel of the in-memory path (13 passes); and the fused lag-1 sums.
+void BM_OctaveTermsChained(benchmark::State& state) {
+    const Eigen::VectorXd x = white(8192 + 16384);
+    double sums[allan::detail::max_chain];
+    for (auto _ : state) {
+        allan::detail::chain_squared_differences(x.data() + 8192, 1, 7, 16384, sums);
+        benchmark::DoNotOptimize(sums[0]);
+        allan::detail::chain_squared_differences(x.data() + 8192, 128, 6, 16384, sums);
+        benchmark::DoNotOptimize(sums[0]);
+    }
+    state.SetItemsProcessed(state.iterations() * 16384);
+}
+BENCHMARK(BM_OctaveTermsChained);
+
+void BM_OctaveTermsOneByOne(benchmark::State& state) {
+    const Eigen::VectorXd x = white(8192 + 16384);
+    for (auto _ : state)
+        for (std::int64_t m = 1; m <= 4096; m *= 2)
+            benchmark::DoNotOptimize(allan::detail::squared_differences(x.data() + 8192 - 2 * m, m, 16384, 2));
+    state.SetItemsProcessed(state.iterations() * 16384);
+}
+BENCHMARK(BM_OctaveTermsOneByOne);
+
+void BM_Lag1BlockSums(benchmark::State& state) {
+    const Eigen::VectorXd u = white(16384);
+    const double shift[3] = {0, 0, 0};
+    allan::detail::Lag1Block b;
+    for (auto _ : state) {
+        allan::detail::lag1_block_sums(u.data(), 4, 16384, 1, shift, b);
+        benchmark::DoNotOptimize(b.sum[0]);
+    }
+    state.SetItemsProcessed(state.iterations() * 16380);
+}
+BENCHMARK(BM_Lag1BlockSums);
 
 #ifdef ALLAN_EXECUTABLE
 // `allan dev --stream --input F.f64` on 3e7 white samples (the file is written once, in the temp folder).

@@ -1,5 +1,6 @@
 // `allan dev --stream` (issue 16, item 6): the same points as `allan dev` on the same file for every
-// m <= 4096 (text, standard input, raw .f64), the same table layout, and one-line failures on bad input.
+// m <= 4096 (text, standard input, raw .f64 and .f32, mapped in windows or piped), the same table layout,
+// and one-line failures on bad input.
 
 #include "support/command.hpp"
 #include "support/matchers.hpp"
@@ -10,7 +11,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 
 namespace {
@@ -80,6 +83,41 @@ TEST(CliStream, RawF64EqualsTheTextCurveAndTheTableHasItsRows) {
     EXPECT_EQ(table.status, 0) << table.err;
     EXPECT_NE(table.out.find("# series 1: 30000 samples, 0 missing"), std::string::npos) << table.out;
     EXPECT_NE(table.out.find("lag1_acf"), std::string::npos) << table.out;
+}
+
+template <class Value>
+std::string write_raw(const std::string& name, const Eigen::VectorXd& y) {
+    const std::string path = scratch_path(name);
+    std::FILE* f = std::fopen(path.c_str(), "wb");
+    EXPECT_NE(f, nullptr) << path;
+    for (Eigen::Index i = 0; i < y.size(); ++i) {
+        const auto v = static_cast<Value>(y(i));
+        std::fwrite(&v, sizeof v, 1, f);
+    }
+    std::fclose(f);
+    return path;
+}
+
+// A file longer than the reader's 8 MiB mapping window, mapped and read from standard input, .f64 and
+// .f32: the in-memory curve of the same values (read by the in-memory .f64 reader, a different one).
+TEST(CliStream, RawFilesAcrossMappingWindowsAndFromStandardInput) {
+    Eigen::VectorXd y = white(1300000, 6);
+    y(1100000) = std::nan("");  // a missing sample in the second window
+    const std::string f64 = write_raw<double>("stream_long.f64", y);
+    const nlohmann::json whole = json_of("dev --gaps strict --json --input '" + f64 + "'");
+    expect_same_exact_points(json_of("dev --stream --json --input '" + f64 + "'"), whole);
+    expect_same_exact_points(json_of("dev --stream --json --format f64 --input - < '" + f64 + "'"), whole);
+    const Eigen::VectorXd narrow = y.cast<float>().cast<double>();
+    const std::string f32 = write_raw<float>("stream_long.f32", narrow);
+    expect_same_exact_points(json_of("dev --stream --json --input '" + f32 + "'"),
+                             json_of("dev --gaps strict --json --input '" + write_raw<double>("stream_narrow.f64", narrow) + "'"));
+    // A bad value far into the file is named by its index, mapped or piped.
+    y(1200001) = std::numeric_limits<double>::infinity();
+    const std::string bad = write_raw<double>("stream_inf.f64", y);
+    expect_one_line_failure("dev --stream --input '" + bad + "'", "value 1200001 (0-based) is infinite");
+    expect_one_line_failure("dev --stream --format f64 --input - < '" + bad + "'", "value 1200001 (0-based) is infinite");
+    y(1200001) = 1e200;
+    expect_one_line_failure("dev --stream --input '" + write_raw<double>("stream_big.f64", y) + "'", "value 1200001 (0-based) is too large");
 }
 
 TEST(CliStream, MissingSamplesFollowTheStrictRule) {

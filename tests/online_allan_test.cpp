@@ -1,13 +1,15 @@
 // OnlineAllan (online_allan.hpp): the exact part against overlapping_avar on the whole series, the
 // multi-resolution part unbiased against it over many seeds, its intervals' coverage against the closed
 // form of white FM, α against identify_noise, missing samples, and edf_greenhall_strided against the two
-// estimators it generalises.
+// estimators it generalises; the block kernels on every SIMD path against direct sums.
 
 #include "support/matchers.hpp"
 
 #include <allan/edf.hpp>
 #include <allan/noise_id.hpp>
+#include <allan/detail/online_kernels.hpp>
 #include <allan/online_allan.hpp>
+#include <allan/simd.hpp>
 #include <allan/simulate.hpp>
 #include <allan/variance.hpp>
 
@@ -213,6 +215,67 @@ TEST(OnlineAllan, MissingSamplesFollowTheStrictRule) {
     Eigen::VectorXd y = white(5000, 9, 100.0);
     y.head(3).setConstant(std::numeric_limits<double>::quiet_NaN());
     expect_exact_part(stream(y, 64, 100), allan::overlapping_avar(y, 1.0, TauGrid::octave(), DataKind::rate, IntervalOptions::none()), 64);
+}
+
+// The chain kernel and the lag-1 kernel on every SIMD path against the terms summed one by one in long
+// double; and the whole exact part on every path (octave runs of 7 and 6 sizes, decade runs of 3).
+TEST(OnlineKernels, ChainAndLag1SumsEqualTheDirectSumsOnEveryPath) {
+    const Eigen::VectorXd x = random_walk(40000, 21).array() + 1e3;
+    const double* data = x.data();
+    for (allan::SimdPath path : allan::available_simd_paths()) {
+        allan::ScopedSimdPath scoped(path);
+        for (std::int64_t m : {1, 3, 64})
+            for (int size = 1; size <= allan::detail::max_chain; ++size)
+                for (std::int64_t count : {0, 3, 4, 9, 1001}) {
+                    const std::int64_t anchor = (m << size) + 5;  // x[anchor − 2^size·m] is the first point read
+                    double sums[allan::detail::max_chain];
+                    allan::detail::chain_squared_differences(data + anchor, m, size, count, sums);
+                    for (int g = 0; g < size; ++g) {
+                        const std::int64_t lag = m << g;
+                        long double direct = 0;
+                        for (std::int64_t k = anchor; k < anchor + count; ++k) {
+                            const long double d = static_cast<long double>(data[k]) - 2.0L * data[k - lag] + data[k - 2 * lag];
+                            direct += d * d;
+                        }
+                        EXPECT_REL_NEAR(sums[g], static_cast<double>(direct), 1e-12)
+                            << to_string(path) << " m = " << m << " size " << size << " g " << g << " count " << count;
+                    }
+                }
+        for (int lowest : {0, 1})
+            for (std::int64_t count : {5, 8, 9, 10, 11, 30000}) {
+                const double shift[3] = {data[3], 0.5, -0.25};
+                allan::detail::Lag1Block b;
+                allan::detail::lag1_block_sums(data, 4, count, lowest, shift, b);
+                for (int q = 0; q < 3; ++q) {
+                    long double sum = 0, squares = 0, products = 0;
+                    auto w = [&](std::int64_t p) {  // difference of order lowest + q at p, less the shift
+                        long double a[5] = {data[p], data[p - 1], data[p - 2], data[p - 3], data[p - 4]};
+                        for (int o = 0; o < lowest + q; ++o)
+                            for (int k = 0; k + 1 < 5; ++k) a[k] -= a[k + 1];
+                        return a[0] - shift[q];
+                    };
+                    for (std::int64_t p = 4; p < count; ++p) {
+                        sum += w(p);
+                        squares += w(p) * w(p);
+                        products += w(p - 1) * w(p);
+                    }
+                    const double scale = static_cast<double>(squares);  // the sums' size: a relative bound
+                    EXPECT_NEAR(b.sum[q], static_cast<double>(sum), 1e-12 * std::sqrt(scale * static_cast<double>(count))) << lowest << " " << q;
+                    EXPECT_REL_NEAR(b.squares[q], scale, 1e-12) << lowest << " " << q << " " << count;
+                    EXPECT_NEAR(b.products[q], static_cast<double>(products), 1e-12 * scale) << lowest << " " << q;
+                }
+            }
+        const Eigen::VectorXd y = white(70001, 22, 6.4e6);
+        for (const TauGrid& grid : {TauGrid::octave(), TauGrid::decade()}) {
+            expect_exact_part(stream(y, OnlineAllan::default_exact_limit, 5000, DataKind::rate, grid),
+                              allan::overlapping_avar(y, 1.0, grid, DataKind::rate, IntervalOptions::none()),
+                              OnlineAllan::default_exact_limit);
+            expect_exact_part(stream(y, OnlineAllan::default_exact_limit, 5000, DataKind::phase, grid),
+                              allan::overlapping_avar(y, 1.0, grid, DataKind::phase, IntervalOptions::none()),
+                              OnlineAllan::default_exact_limit);
+        }
+        expect_alpha_as_identify_noise(random_walk(40000, 23), DataKind::rate, std::string("random-walk FM, ") + to_string(path));
+    }
 }
 
 TEST(OnlineAllan, RefusesBadInput) {

@@ -29,10 +29,16 @@
 /// series: instead α is carried from the largest power of two m with 30 points (method `carried`); white
 /// FM when there is none.
 ///
-/// Memory: level L's buffer holds 2M + B_L doubles (B_0 = 16384, B_L = max(2M, B_0/2^L, 64)), and as many
-/// int64 gap counts once a rate sample is missing, so about 8·(2M + B_L) bytes per level (16·… with gaps)
-/// for the 1 + ⌈log2(N_x / 2M)⌉ levels, plus about 400 bytes per cluster size: M = 4096, N = 2^40 samples
-/// (29 levels) takes under 8 MB (15 MB with gaps). memory_bytes() says what the object holds.
+/// Memory: level 0's buffer holds 2M + 4·B_0 doubles (B_0 = 16384), level L >= 1's 2M + max(6M, B_0/2^L, 64),
+/// so that the last 2M points are moved down once per 4 blocks (per 3 histories above); as many int64 gap
+/// counts once a rate sample is missing. For the 1 + ⌈log2(N_x / 2M)⌉ levels, plus about 400 bytes per
+/// cluster size: M = 4096, N = 2^40 samples (28 levels) takes about 8 MB (16 MB with gaps). memory_bytes()
+/// says what the object holds.
+///
+/// Speed: per block, the phase is one compensated cumulative sum; the cluster sizes of a level that form
+/// doubling runs (m, 2m, 4m, …) sum their terms in one pass per run (detail/online_kernels.hpp: G sizes
+/// read G + 2 streams, not 3G); the lag-1 sums of each m come from one fused pass over its decimated
+/// points, each ladder rung decimating the one below it. Runtime-dispatched as simd.hpp says.
 ///
 /// Results do not depend on how the samples are cut into pushes: samples are processed in fixed blocks of
 /// B_0, counted from the first, and curve() completes a copy of the state with the pending samples.
@@ -64,6 +70,9 @@ public:
     static constexpr std::int64_t default_exact_limit = 4096;
     /// Samples processed together; pushes are cut into blocks of this size, counted from the first sample.
     static constexpr std::int64_t block_samples = 16384;
+    /// Level 0 holds this many blocks beyond its history, so that the history is moved down once per
+    /// four blocks (levels above hold three histories beyond theirs).
+    static constexpr std::int64_t level0_blocks = 4;
 
     /// @param tau0         sample interval [s], finite and > 0.
     /// @param kind         rate samples (data unit u) or phase samples (s), as overlapping_avar.
@@ -83,7 +92,7 @@ public:
         if (intervals.compute && intervals.alpha_given && (intervals.alpha < -2 || intervals.alpha > 2))
             detail::throw_invalid_argument("alpha must be one of 2, 1, 0, -1, -2, got " + std::to_string(intervals.alpha));
         history_ = 2 * limit_;
-        levels_.emplace_back(0, history_, history_ + block_samples, false);
+        levels_.emplace_back(0, history_, history_ + level0_blocks * block_samples, false);
         if (kind_ == DataKind::rate) levels_[0].append(0.0, 0);  // x_0 = 0 (DESIGN §2)
         if (grid_.is_explicit()) {
             for (std::int64_t m : grid_.cluster_sizes(0)) {
@@ -116,7 +125,8 @@ public:
     /// `count` samples in order (NaN: missing). @throws invalid_argument for an infinite sample: nothing of
     /// that push is kept.
     void push(const double* samples, std::size_t count) {
-        if (!detail::all_finite(samples, static_cast<std::int64_t>(count)))
+        const bool finite = detail::all_finite(samples, static_cast<std::int64_t>(count));
+        if (!finite)
             for (std::size_t j = 0; j < count; ++j)
                 if (std::isinf(samples[j]))
                     detail::throw_invalid_argument("sample " + std::to_string(samples_ + static_cast<std::int64_t>(staged_.size() + j)) +
@@ -124,7 +134,7 @@ public:
         std::size_t k = 0;
         while (k < count) {
             if (staged_.empty() && count - k >= static_cast<std::size_t>(block_samples)) {
-                commit(samples + k, block_samples);
+                commit(samples + k, block_samples, finite);
                 k += static_cast<std::size_t>(block_samples);
                 continue;
             }
@@ -177,7 +187,7 @@ public:
     /// Bytes of state held now (buffers, sums, staging), a bound on what the object adds to resident memory.
     std::size_t memory_bytes() const {
         std::size_t bytes = sizeof(*this) + staged_.capacity() * sizeof(double) +
-                            (scratch_.capacity() + u_.capacity()) * sizeof(double) + ug_.capacity() * sizeof(std::int64_t);
+                            (scratch_.capacity() + u_[0].capacity() + u_[1].capacity()) * sizeof(double) + ug_.capacity() * sizeof(std::int64_t);
         for (const detail::PhaseLevel& lv : levels_) bytes += lv.bytes() + sizeof(lv);
         for (const auto& entries : entries_) bytes += entries.capacity() * sizeof(detail::ClusterEntry);
         for (const auto& w : waiting_) bytes += w.size() * 64;
@@ -223,10 +233,11 @@ private:
     }
 
     // One block of samples, starting at a multiple of block_samples (or the pending tail, by finish()).
-    void commit(const double* y, std::int64_t count) {
+    // `known_finite`: the caller checked that y has no NaN.
+    void commit(const double* y, std::int64_t count, bool known_finite = false) {
         detail::PhaseLevel& lv = levels_[0];
         if (lv.room() < count) lv.make_room();
-        const bool finite = detail::all_finite(y, count);  // else NaN only (push checked)
+        const bool finite = known_finite || detail::all_finite(y, count);  // else NaN only (push checked)
         const std::int64_t from = lv.count;
         if (kind_ == DataKind::rate)
             append_rate(lv, y, count, finite);
@@ -242,25 +253,17 @@ private:
         for (detail::PhaseLevel& lv : levels_) lv.g.assign(lv.x.size(), 0);
     }
 
-    // x_{k+1} = x_k + (y_k − y_first), four samples per step as detail::cumulative_sum, compensated.
+    // x_{k+1} = x_k + (y_k − y_first): the block's compensated running total plus the total before it
+    // (compensated), as phase_series.hpp's cumulative_sum does it in memory.
     void append_rate(detail::PhaseLevel& lv, const double* y, std::int64_t count, bool finite) {
         double* x = lv.x.data() + (lv.count - lv.first);
         if (finite) {
             if (!offset_set_) set_offset(y[0]);
-            const double c = offset_;
-            std::int64_t k = 0;
-            for (; k + 4 <= count; k += 4) {
-                const double p1 = y[k] - c, p2 = p1 + (y[k + 1] - c), p3 = p2 + (y[k + 2] - c), p4 = p3 + (y[k + 3] - c);
-                x[k] = hi_ + (lo_ + p1);
-                x[k + 1] = hi_ + (lo_ + p2);
-                x[k + 2] = hi_ + (lo_ + p3);
-                x[k + 3] = hi_ + (lo_ + p4);
-                detail::neumaier_add(hi_, lo_, p4);
-            }
-            for (const double* end = y + count; y + k != end; ++k) {
-                detail::neumaier_add(hi_, lo_, y[k] - c);
-                x[k] = hi_ + lo_;
-            }
+            double total_hi = 0, total_lo = 0;
+            detail::cumulative_block(Eigen::Map<const Eigen::VectorXd>(y, static_cast<Eigen::Index>(count)), 0, count, offset_,
+                                     hi_, lo_, x, total_hi, total_lo);
+            detail::neumaier_add(hi_, lo_, total_hi);
+            lo_ += total_lo;
             if (gaps_)
                 for (std::int64_t j = 0; j < count; ++j) lv.g[static_cast<std::size_t>(lv.count - lv.first + j)] = missing_;
             lv.count += count;
@@ -317,21 +320,63 @@ private:
                 it = queue.erase(it);
             }
         }
-        // Terms in pieces of `piece` points taken by every m in turn: the windows x[i + m], x[i + 2m] that
-        // the m share stay in the L1 cache (an m registered now first catches up alone).
-        constexpr std::int64_t piece = 512;
-        const bool phase = kind_ == DataKind::phase;
-        for (detail::ClusterEntry& e : entries_[L]) e.add_terms(lv, phase, from);
-        for (std::int64_t k = from; k < lv.count; k += piece)
-            for (detail::ClusterEntry& e : entries_[L]) e.add_terms(lv, phase, std::min(k + piece, lv.count));
-        for (detail::ClusterEntry& e : entries_[L]) e.add_noise_points(lv, u_, ug_, scratch_);
+        add_terms(lv, entries_[L], from);
+        // Rate data: the phase has no NaN (a missing sample adds nothing); phase data: since the last NaN.
+        detail::ClusterEntry::Gathered before;
+        for (detail::ClusterEntry& e : entries_[L]) {
+            std::vector<double>& out = before.u == u_[0].data() ? u_[1] : u_[0];
+            e.add_noise_points(lv, lv.last_nan < e.next_point, before, out, ug_, scratch_);
+        }
         if (levels_.size() <= L + 1) {
             if (lv.count < history_) return;
-            const std::int64_t capacity = history_ + std::max<std::int64_t>({history_, block_samples >> (level + 1), 64});
+            const std::int64_t capacity = history_ + std::max<std::int64_t>({3 * history_, block_samples >> (level + 1), 64});
             levels_.emplace_back(level + 1, history_, capacity, gaps_);
             from = 0;
         }
         forward(level, from);
+    }
+
+    // The terms that end in [from, lv.count), in pieces of `piece` points taken by every m in turn, so the
+    // windows the m share stay in the L1 cache. The m that continue from `from` over a clean block, in
+    // doubling runs (m, 2m, 4m, …: the octave grid), go through the chain kernel, up to max_chain at once;
+    // the others (an m that starts in this block, terms across a gap) one by one.
+    void add_terms(const detail::PhaseLevel& lv, std::vector<detail::ClusterEntry>& entries, std::int64_t from) {
+        const bool phase = kind_ == DataKind::phase;
+        const std::int64_t end = lv.count;
+        runs_.clear();
+        singles_.clear();
+        for (std::size_t j = 0; j < entries.size(); ++j) {
+            const detail::ClusterEntry& e = entries[j];
+            if (!e.on_grid) continue;
+            if (e.next_term != from || !e.clean(lv, phase, end)) {
+                singles_.push_back(j);
+                continue;
+            }
+            if (!runs_.empty() && runs_.back().first + runs_.back().size == j && entries[j - 1].step * 2 == e.step)
+                ++runs_.back().size;
+            else
+                runs_.push_back({j, 1});
+        }
+        // Runs longer than max_chain cut into near-equal chains.
+        chains_.clear();
+        for (const Chain& r : runs_) {
+            const std::size_t parts = (r.size + detail::max_chain - 1) / detail::max_chain;
+            for (std::size_t p = 0, at = r.first; p < parts; ++p) {
+                const std::size_t size = r.size / parts + (p < r.size % parts ? 1 : 0);
+                chains_.push_back({at, size});
+                at += size;
+            }
+        }
+        constexpr std::int64_t piece = 512;
+        double sums[detail::max_chain];
+        for (std::int64_t k = from; k < end; k += piece) {
+            const std::int64_t stop = std::min(k + piece, end);
+            for (const Chain& c : chains_) {
+                detail::chain_squared_differences(lv.at(k), entries[c.first].step, static_cast<int>(c.size), stop - k, sums);
+                for (std::size_t g = 0; g < c.size; ++g) entries[c.first + g].add_clean_sum(sums[g], stop - k);
+            }
+            for (std::size_t j : singles_) entries[j].add_terms(lv, phase, stop);
+        }
     }
 
     void forward(int level, std::int64_t from) {
@@ -341,9 +386,9 @@ private:
             detail::PhaseLevel& child = levels_[L + 1];
             if (child.room() == 0) child.make_room();
             const std::int64_t start = child.count;
-            const detail::PhaseLevel& lv = levels_[L];
-            const bool gaps = !lv.g.empty();
-            for (; k < lv.count && child.room() > 0; k += 2) child.append(*lv.at(k), gaps ? lv.gaps_at(k) : 0);
+            const std::int64_t take = std::min(child.room(), (levels_[L].count - k + 1) / 2);
+            child.append_even(levels_[L], k, take);
+            k += 2 * take;
             process(level + 1, start);
         }
     }
@@ -484,8 +529,13 @@ private:
     std::vector<std::map<std::int64_t, Candidate>> waiting_;      // by level: m not yet with a term
     std::vector<std::int64_t> unheld_;                            // explicit m no level can hold (skipped)
     std::int64_t enumerated_ = 0;
-    std::vector<double> scratch_, u_;
+    std::vector<double> scratch_, u_[2];
     std::vector<std::int64_t> ug_;
+    struct Chain {
+        std::size_t first, size;  // entries[first … first + size): m, 2m, 4m, …
+    };
+    std::vector<Chain> runs_, chains_;  // working lists of add_terms
+    std::vector<std::size_t> singles_;
 };
 
 }  // namespace allan

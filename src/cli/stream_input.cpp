@@ -3,6 +3,12 @@
 #include <allan/error.hpp>
 #include <allan/io/text_series.hpp>
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -11,6 +17,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 namespace allan::cli {
@@ -43,6 +50,78 @@ std::string shown(std::string_view t) {
     return "'" + s + (t.size() > 40 ? "'..." : "'");
 }
 
+// Values handed on at once: 128 KiB of doubles, so a block is checked and consumed while it is in cache.
+constexpr std::size_t chunk_values = std::size_t(1) << 14;
+// A regular file is mapped this much at a time (then unmapped): resident memory stays bounded.
+constexpr std::size_t window_bytes = std::size_t(8) << 20;
+
+[[noreturn]] void bad_value(const std::string& source, std::int64_t index, double v) {
+    throw parse_error(source, 0, 0, "value " + std::to_string(index) + " (0-based) is " +
+                                        (std::isinf(v) ? "infinite" : "too large: its square overflows a double"));
+}
+
+// Checks `count` raw values (an infinity or a value whose square overflows is refused; NaN is a missing
+// sample) and hands them on as doubles: in place for .f64, converted into `values` for .f32.
+template <class Value>
+void hand_on(const Value* raw, std::size_t count, std::int64_t index, const std::string& source, const BlockSink& sink,
+             std::vector<double>& values) {
+    const double limit = io::largest_series_value();
+    for (std::size_t k = 0; k < count; k += chunk_values) {
+        const std::size_t n = std::min(chunk_values, count - k);
+        const Value* v = raw + k;
+        bool bad = false;  // one branch-free pass (NaN compares false)
+        for (std::size_t j = 0; j < n; ++j) bad |= std::abs(static_cast<double>(v[j])) > limit;
+        if (bad)
+            for (std::size_t j = 0; j < n; ++j)
+                if (std::abs(static_cast<double>(v[j])) > limit)
+                    bad_value(source, index + static_cast<std::int64_t>(k + j), static_cast<double>(v[j]));
+        if constexpr (std::is_same_v<Value, double>) {
+            sink(v, n);
+        } else {
+            values.resize(chunk_values);
+            for (std::size_t j = 0; j < n; ++j) values[j] = static_cast<double>(v[j]);
+            sink(values.data(), n);
+        }
+    }
+}
+
+// A regular file, memory-mapped a window at a time (no copy out of the page cache); -1 when `path` is not
+// a regular file that can be mapped (standard input, a pipe), so the caller reads it instead.
+template <class Value>
+std::int64_t stream_mapped(const std::string& path, const std::string& source, const BlockSink& sink) {
+    struct stat st {};
+    // A pipe is not opened here at all: opening and closing its read end could cut its writer off.
+    if (path == "-" || ::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return -1;
+    const int fd = ::open(path.c_str(), O_RDONLY);
+    if (fd < 0) throw parse_error(source, 0, 0, "cannot open: " + std::string(std::strerror(errno)));
+    struct Closer {
+        int fd;
+        ~Closer() { ::close(fd); }
+    } closer{fd};
+    if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) return -1;
+    const auto size = static_cast<std::size_t>(st.st_size);
+    if (size % sizeof(Value) != 0)
+        throw parse_error(source, 0, 0, "size is not a whole number of " + std::to_string(sizeof(Value)) + "-byte values (" +
+                                            std::to_string(size % sizeof(Value)) + " bytes left over)");
+    std::vector<double> values;
+    for (std::size_t at = 0; at < size; at += window_bytes) {
+        const std::size_t bytes = std::min(window_bytes, size - at);  // window_bytes: a multiple of pages and values
+        void* map = ::mmap(nullptr, bytes, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, static_cast<off_t>(at));
+        if (map == MAP_FAILED) {
+            if (at == 0) return -1;
+            throw parse_error(source, 0, 0, "read error: " + std::string(std::strerror(errno)));
+        }
+        struct Unmapper {
+            void* p;
+            std::size_t n;
+            ~Unmapper() { ::munmap(p, n); }
+        } unmapper{map, bytes};
+        hand_on(static_cast<const Value*>(map), bytes / sizeof(Value), static_cast<std::int64_t>(at / sizeof(Value)), source, sink,
+                values);
+    }
+    return static_cast<std::int64_t>(size / sizeof(Value));
+}
+
 template <class Value>
 std::int64_t stream_raw(const std::string& path, const std::string& source, const BlockSink& sink) {
     static_assert(sizeof(Value) == 4 || sizeof(Value) == 8);
@@ -50,23 +129,18 @@ std::int64_t stream_raw(const std::string& path, const std::string& source, cons
     unsigned char low = 0;
     std::memcpy(&low, &probe, 1);
     if (low != 1) throw error(source + ": raw ." + std::string(sizeof(Value) == 8 ? "f64" : "f32") + " input is little-endian; this machine is not");
+    const std::int64_t mapped = stream_mapped<Value>(path, source, sink);
+    if (mapped >= 0) return mapped;
     const File f = open_input(path, source);
     std::vector<Value> raw(block_bytes / sizeof(Value));
-    std::vector<double> values(raw.size());
+    std::vector<double> values;
     std::int64_t total = 0;
     std::size_t carry = 0;  // bytes of an incomplete value at the end of a read (pipes may cut anywhere)
     for (;;) {
         const std::size_t got = std::fread(reinterpret_cast<unsigned char*>(raw.data()) + carry, 1, block_bytes - carry, f.get());
         const std::size_t bytes = carry + got;
         const std::size_t n = bytes / sizeof(Value);
-        for (std::size_t k = 0; k < n; ++k) {
-            const double v = static_cast<double>(raw[k]);
-            if (std::isinf(v) || std::abs(v) > io::largest_series_value())
-                throw parse_error(source, 0, 0, "value " + std::to_string(total + static_cast<std::int64_t>(k)) + " (0-based) is " +
-                                                    (std::isinf(v) ? "infinite" : "too large: its square overflows a double"));
-            values[k] = v;
-        }
-        if (n > 0) sink(values.data(), n);
+        hand_on(raw.data(), n, total, source, sink, values);
         total += static_cast<std::int64_t>(n);
         carry = bytes - n * sizeof(Value);
         if (carry > 0) std::memmove(raw.data(), reinterpret_cast<unsigned char*>(raw.data()) + n * sizeof(Value), carry);

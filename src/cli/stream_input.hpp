@@ -1,6 +1,8 @@
 #pragma once
-// `allan dev --stream`: one column of a series read in blocks (1 MiB), never held whole — a text file,
-// standard input (`-`), or a raw little-endian .f64/.f32 file (by extension, or `format` f64/f32).
+// `allan dev --stream`: one column of a series read in blocks, never held whole — a text file (1 MiB
+// reads), standard input (`-`), or a raw little-endian .f64/.f32 file (by extension, or `format` f64/f32):
+// a regular file memory-mapped 8 MiB at a time and handed on in place (.f64) in blocks of 16384 values,
+// a pipe read in 1 MiB blocks.
 
 #include <cstddef>
 #include <cstdint>

@@ -8,6 +8,8 @@
 /// A NaN marks an invalid value (a term that touches a missing sample, DESIGN §2), as the masked series do.
 
 #include <allan/detail/compensated_sum.hpp>
+#include <allan/detail/online_kernels.hpp>
+#include <allan/error.hpp>
 
 #include <Eigen/Core>
 
@@ -100,7 +102,23 @@ public:
         prev_ok_ = true;
     }
 
+    /// A run of `count` valid values that follows a valid one, given by its sums of v = w − shift(), with
+    /// `products` including the pair that joins it to the value before, and its last v.
+    void add_run(std::int64_t count, double sum, double squares, double products, double last) {
+        ALLAN_ASSERT(started_ && prev_ok_);
+        n_ += count;
+        sum_.add(sum);
+        squares_.add(squares);
+        products_.add(products);
+        firsts_.add(sum - last + prev_);
+        seconds_.add(sum);
+        pairs_ += count;
+        prev_ = last;
+    }
+
     std::int64_t valid() const { return n_; }
+    bool started() const { return started_; }
+    double shift() const { return shift_; }
 
     /// r1 as noise_id.hpp's lag1_autocorrelation computes it (0 when the series has no spread).
     double lag1() const {
@@ -132,8 +150,43 @@ public:
 
     /// The next `count` points u (NaN: a missing phase point) and, for rate data with gaps, the count of
     /// missing samples before each (`gaps`, nullptr when none is missing): v_j = u_{j+1} − u_j is invalid
-    /// when a sample between them is. `scratch` is reused working memory.
-    void add(const double* u, const std::int64_t* gaps, std::int64_t count, std::vector<double>& scratch) {
+    /// when a sample between them is. `scratch` is reused working memory. `finite`: the caller knows that
+    /// u has no NaN (else it is checked).
+    void add(const double* u, const std::int64_t* gaps, std::int64_t count, std::vector<double>& scratch, bool finite = false) {
+        constexpr std::int64_t head = 4;  // points before the first one whose differences all lie in u
+        if (gaps == nullptr && count > 2 * head && (finite || all_finite(u, count))) {
+            add_general(u, nullptr, head, scratch);
+            add_clean(u, head, count);
+            return;
+        }
+        add_general(u, gaps, count, scratch);
+    }
+
+    /// Points u fed so far. (Gap counts held from before the first gap are zero, as they should be.)
+    std::int64_t points() const { return points_; }
+    /// The series differenced k times from the lowest (k = 0: v for rate data, u for phase data).
+    const StreamLag1Sums& series(int k) const { return series_[k]; }
+
+private:
+    // u[from … count) with no NaN, after `from` >= 4 points of the same block went through add_general (so
+    // that every series has a valid value before): the differences and their sums in one vectorised pass.
+    void add_clean(const double* u, std::int64_t from, std::int64_t count) {
+        double shift[3];
+        for (int k = 0; k < 3; ++k) shift[k] = series_[k].shift();
+        Lag1Block b;
+        lag1_block_sums(u, from, count, lowest_, shift, b);
+        // The last value of each series, computed as the kernel computes it.
+        const double* e = u + count - 1;
+        const double d10 = e[0] - e[-1], d11 = e[-1] - e[-2], d12 = e[-2] - e[-3];
+        const double d20 = d10 - d11, d21 = d11 - d12;
+        const double last[3] = {lowest_ == 0 ? e[0] : d10, lowest_ == 0 ? d10 : d20, lowest_ == 0 ? d20 : d20 - d21};
+        for (int k = 0; k < 3; ++k) series_[k].add_run(count - from, b.sum[k], b.squares[k], b.products[k], last[k] - shift[k]);
+        for (std::int64_t p = 0; p < 3; ++p) last_[p] = u[count - 3 + p], last_gaps_[p] = 0;
+        held_ = 3;
+        points_ += count - from;
+    }
+
+    void add_general(const double* u, const std::int64_t* gaps, std::int64_t count, std::vector<double>& scratch) {
         if (count <= 0) return;
         const std::int64_t h = held_, len = h + count;
         if (scratch.size() < static_cast<std::size_t>(4 * len)) scratch.resize(static_cast<std::size_t>(4 * len));
@@ -184,12 +237,6 @@ public:
         points_ += count;
     }
 
-    /// Points u fed so far. (Gap counts held from before the first gap are zero, as they should be.)
-    std::int64_t points() const { return points_; }
-    /// The series differenced k times from the lowest (k = 0: v for rate data, u for phase data).
-    const StreamLag1Sums& series(int k) const { return series_[k]; }
-
-private:
     int lowest_;
     std::int64_t held_ = 0, points_ = 0;
     double last_[3] = {0, 0, 0};

@@ -55,6 +55,22 @@ struct PhaseLevel {
         ++count;
     }
 
+    /// Appends the parent's points k, k + 2, …, k + 2(points − 1) (room() >= points): the decimation by 2.
+    void append_even(const PhaseLevel& parent, std::int64_t k, std::int64_t points) {
+        const auto at = static_cast<std::size_t>(count - first);
+        const double* from = parent.at(k);
+        double* to = x.data() + at;
+        for (std::int64_t j = 0; j < points; ++j) to[j] = from[2 * j];
+        if (!g.empty()) {
+            const std::int64_t* gaps = parent.g.data() + (k - parent.first);
+            for (std::int64_t j = 0; j < points; ++j) g[at + static_cast<std::size_t>(j)] = gaps[2 * j];
+        }
+        if (parent.last_nan >= k)  // a missing phase point among them (phase data only)
+            for (std::int64_t j = 0; j < points; ++j)
+                if (std::isnan(to[j])) last_nan = count + j;
+        count += points;
+    }
+
     std::size_t bytes() const { return x.capacity() * sizeof(double) + g.capacity() * sizeof(std::int64_t); }
 };
 
@@ -74,6 +90,19 @@ struct ClusterEntry {
     ClusterEntry(std::int64_t m_, int level_, bool on_grid_, bool phase)
         : m(m_), step(m_ >> level_), level(level_), on_grid(on_grid_), next_term(2 * (m_ >> level_)), lag1(phase) {}
 
+    /// Whether the terms ending in [next_term, k1) touch no missing sample (DESIGN §2's strict rule).
+    bool clean(const PhaseLevel& lv, bool phase, std::int64_t k1) const {
+        const std::int64_t i0 = next_term - 2 * step;
+        return phase ? lv.last_nan < i0 : (lv.g.empty() || lv.gaps_at(k1 - 1) == lv.gaps_at(i0));
+    }
+
+    /// The sum of the `count` clean terms after next_term, computed by the caller (a chain kernel).
+    void add_clean_sum(double s, std::int64_t count) {
+        sum.add(s);
+        n += count;
+        next_term += count;
+    }
+
     /// Terms whose last point lies before level index `k1` and that are not summed yet (all their points
     /// are still held).
     void add_terms(const PhaseLevel& lv, bool phase, std::int64_t k1) {
@@ -82,8 +111,7 @@ struct ClusterEntry {
         const std::int64_t i0 = k0 - 2 * step, count = k1 - k0;
         ALLAN_ASSERT(i0 >= lv.first);
         const double* x = lv.at(i0);
-        const bool clean = phase ? lv.last_nan < i0 : (lv.g.empty() || lv.gaps_at(k1 - 1) == lv.gaps_at(i0));
-        if (clean) {
+        if (clean(lv, phase, k1)) {
             sum.add(squared_differences(x, step, count, 2));
             n += count;
         } else {
@@ -101,24 +129,42 @@ struct ClusterEntry {
         next_term = k1;
     }
 
-    /// The new points u_j = level points j·step into the lag-1 sums.
-    void add_noise_points(const PhaseLevel& lv, std::vector<double>& u, std::vector<std::int64_t>& ug,
-                          std::vector<double>& scratch) {
+    /// Decimated points gathered by the previous entry: level points first + j·step for j < count, in u.
+    struct Gathered {
+        const double* u = nullptr;
+        std::int64_t first = 0, step = 0, count = 0;
+    };
+
+    /// The new points u_j = level points j·step into the lag-1 sums. Without gaps they are taken from
+    /// `before` (the previous entry's, m/2 on the octave ladder: a short stride in the L1 cache) when it
+    /// holds them, else from the level, into `out` (not before's buffer); `before` then describes them.
+    /// `finite`: no NaN among the level's points from next_point on.
+    void add_noise_points(const PhaseLevel& lv, bool finite, Gathered& before, std::vector<double>& out,
+                          std::vector<std::int64_t>& ug, std::vector<double>& scratch) {
         const std::int64_t k = next_point;
         if (k >= lv.count) return;
         ALLAN_ASSERT(k >= lv.first);
         const std::int64_t c = (lv.count - 1 - k) / step + 1;
         const bool gaps = !lv.g.empty();
         if (step == 1) {
-            lag1.add(lv.at(k), gaps ? lv.g.data() + (k - lv.first) : nullptr, c, scratch);
+            lag1.add(lv.at(k), gaps ? lv.g.data() + (k - lv.first) : nullptr, c, scratch, finite);
+            before = {lv.at(k), k, 1, c};
         } else {
-            u.resize(static_cast<std::size_t>(c));
-            if (gaps) ug.resize(static_cast<std::size_t>(c));
-            const double* x = lv.at(k);
-            for (std::int64_t j = 0; j < c; ++j) u[static_cast<std::size_t>(j)] = x[j * step];
-            if (gaps)
+            if (out.size() < static_cast<std::size_t>(c)) out.resize(static_cast<std::size_t>(c));
+            const double* from = lv.at(k);
+            std::int64_t stride = step;
+            if (!gaps && before.u != nullptr && step % before.step == 0 && k >= before.first && (k - before.first) % before.step == 0) {
+                from = before.u + (k - before.first) / before.step;
+                stride = step / before.step;
+            }
+            double* u = out.data();
+            for (std::int64_t j = 0; j < c; ++j) u[j] = from[j * stride];
+            if (gaps) {
+                if (ug.size() < static_cast<std::size_t>(c)) ug.resize(static_cast<std::size_t>(c));
                 for (std::int64_t j = 0; j < c; ++j) ug[static_cast<std::size_t>(j)] = lv.gaps_at(k + j * step);
-            lag1.add(u.data(), gaps ? ug.data() : nullptr, c, scratch);
+            }
+            lag1.add(u, gaps ? ug.data() : nullptr, c, scratch, finite);
+            before = {u, k, step, c};
         }
         next_point = k + c * step;
     }
