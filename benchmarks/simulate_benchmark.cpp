@@ -1,9 +1,18 @@
-// Speed of the simulator: white + random walk + Gauss–Markov + flicker, the 1e7-sample case.
+// Speed of the simulator: white + random walk + Gauss–Markov + flicker, the 1e7-sample case; the
+// normal deviates alone; a bootstrap's replicas of a flicker term with and without a shared cache; the
+// inverse FFT at the sizes fft_size() chooses among; and simulate's text, shortest vs 17 digits.
 // Reproduce: cmake --workflow --preset bench && build/bench/benchmarks/simulate_benchmark
 
 #include <allan/simulate.hpp>
 
 #include <benchmark/benchmark.h>
+
+#include <charconv>
+#include <cmath>
+#include <complex>
+#include <cstdint>
+#include <string>
+#include <vector>
 
 namespace {
 
@@ -26,9 +35,111 @@ void BM_SimulateFlicker(benchmark::State& state) {
     state.SetItemsProcessed(state.iterations() * state.range(0));
 }
 
+// Replicas of one length share a cache (the transfer function and FFT plans): as fit's bootstrap runs them.
+void BM_SimulateFlickerCached(benchmark::State& state) {
+    allan::SimulationCache cache;
+    const allan::Model flicker{{allan::FlickerNoise::from_coefficient(1.0)}};
+    std::uint64_t seed = 1;
+    for (auto _ : state) {
+        const Eigen::VectorXd y = allan::simulate(flicker, 1.0, state.range(0), seed++, cache);
+        benchmark::DoNotOptimize(y.data());
+    }
+    state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+
+void BM_SimulateWhite(benchmark::State& state) {
+    for (auto _ : state) {
+        const Eigen::VectorXd y = allan::simulate(allan::WhiteNoise::from_density(1.0), 1.0, state.range(0), 1);
+        benchmark::DoNotOptimize(y.data());
+    }
+    state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+
+void BM_NormalDeviates(benchmark::State& state) {
+    allan::detail::NormalGenerator normal(1);
+    for (auto _ : state) {
+        double sum = 0;
+        for (int k = 0; k < 4096; ++k) sum += normal();
+        benchmark::DoNotOptimize(sum);
+    }
+    state.SetItemsProcessed(state.iterations() * 4096);
+}
+
+// The real inverse FFT of L points (half spectrum in), plan made beforehand: the four-step plan the flicker
+// term uses, and Eigen's kissfft as one transform; 2^20 against 5-smooth sizes.
+std::vector<std::complex<double>> test_spectrum(std::size_t L) {
+    std::vector<std::complex<double>> spectrum(L / 2 + 1);
+    for (std::size_t k = 0; k < spectrum.size(); ++k) spectrum[k] = {std::sin(0.1 * static_cast<double>(k)), std::cos(0.37 * static_cast<double>(k))};
+    return spectrum;
+}
+
+void BM_InverseFftFourStep(benchmark::State& state) {
+    const std::vector<std::complex<double>> spectrum = test_spectrum(static_cast<std::size_t>(state.range(0)));
+    std::vector<std::complex<double>> packed = spectrum;
+    std::vector<double> series(static_cast<std::size_t>(state.range(0)));
+    const allan::detail::FourStepTables tables(state.range(0));
+    allan::detail::FlickerFft plan(tables);
+    for (auto _ : state) {
+        packed = spectrum;  // inverse() packs in place (a copy of L/2 points, in the figure)
+        plan.inverse(packed.data(), series.data());
+        benchmark::DoNotOptimize(series.data());
+    }
+    state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+
+void BM_InverseFftEigen(benchmark::State& state) {
+    const std::vector<std::complex<double>> spectrum = test_spectrum(static_cast<std::size_t>(state.range(0)));
+    std::vector<double> series(static_cast<std::size_t>(state.range(0)));
+    Eigen::FFT<double> fft;
+    fft.SetFlag(Eigen::FFT<double>::Unscaled);
+    fft.inv(series.data(), spectrum.data(), state.range(0));  // the plan
+    for (auto _ : state) {
+        fft.inv(series.data(), spectrum.data(), state.range(0));
+        benchmark::DoNotOptimize(series.data());
+    }
+    state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+
+// simulate's text: std::to_chars shortest (what it writes) against 17 significant digits (what it wrote).
+void BM_TextShortest(benchmark::State& state) {
+    const Eigen::VectorXd y = allan::simulate(allan::WhiteNoise::from_density(1.0), 1.0, 1 << 16, 1);
+    std::string out(static_cast<std::size_t>(y.size()) * 26, ' ');
+    for (auto _ : state) {
+        char* p = out.data();
+        for (Eigen::Index k = 0; k < y.size(); ++k) {
+            p = std::to_chars(p, p + 26, y(k)).ptr;
+            *p++ = '\n';
+        }
+        benchmark::DoNotOptimize(p);
+    }
+    state.SetItemsProcessed(state.iterations() * y.size());
+}
+
+void BM_TextSeventeenDigits(benchmark::State& state) {
+    const Eigen::VectorXd y = allan::simulate(allan::WhiteNoise::from_density(1.0), 1.0, 1 << 16, 1);
+    std::string out(static_cast<std::size_t>(y.size()) * 26, ' ');
+    for (auto _ : state) {
+        char* p = out.data();
+        for (Eigen::Index k = 0; k < y.size(); ++k) {
+            p = std::to_chars(p, p + 26, y(k), std::chars_format::general, 17).ptr;
+            *p++ = '\n';
+        }
+        benchmark::DoNotOptimize(p);
+    }
+    state.SetItemsProcessed(state.iterations() * y.size());
+}
+
 }  // namespace
 
 BENCHMARK(BM_SimulateFourTerms)->Arg(1000000)->Arg(10000000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SimulateFlicker)->Arg(1000000)->Arg(10000000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SimulateFlickerCached)->Arg(1000000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SimulateWhite)->Arg(10000000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NormalDeviates);
+// fft_size(1e6) = 1e6 = 2^6·5^6; 2^20; 1012500 = 2^2·3^4·5^5; 1036800 = 2^8·3^4·5^2.
+BENCHMARK(BM_InverseFftFourStep)->Arg(1000000)->Arg(1 << 20)->Arg(1012500)->Arg(1036800)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_InverseFftEigen)->Arg(1000000)->Arg(1 << 20)->Arg(1012500)->Arg(1036800)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TextShortest);
+BENCHMARK(BM_TextSeventeenDigits);
 
 BENCHMARK_MAIN();

@@ -8,6 +8,7 @@
 #include "support/scratch.hpp"
 #include "support/ubx_frame.hpp"
 
+#include <allan/io/text_series.hpp>
 #include <allan/model_spec.hpp>
 #include <allan/simulate.hpp>
 
@@ -197,6 +198,33 @@ TEST(CliSimulate, SeriesFollowsTheModelThroughAllanDev) {
     std::istringstream lines(again.out);
     std::string line;
     for (Eigen::Index k = 0; k < 100 && std::getline(lines, line); ++k) EXPECT_EQ(std::strtod(line.c_str(), nullptr), y(k));
+}
+
+TEST(CliSimulate, TextHas17DigitsReadsBackBitwiseAndIsTheSameForAnyThreadCount) {
+    // More than one wave of 32 blocks of 2^16 values, so the formatting and writing overlap.
+    const std::string one = scratch_path("sim_threads1.txt"), three = scratch_path("sim_threads3.txt");
+    const std::string spec = "'white(N=3.9e-3) + rw(K=1e-5) + gm(tc=175.4, sigma=9.1e-3) + flicker(B=1e-3)'";
+    const std::int64_t n = (std::int64_t(1) << 21) + 54321;
+    const std::string args = " --tau0 1 --n " + std::to_string(n) + " --seed 5 --output ";
+    ASSERT_EQ(run_allan("--threads 1 simulate --model " + spec + args + "'" + one + "'").status, 0);
+    ASSERT_EQ(run_allan("--threads 3 simulate --model " + spec + args + "'" + three + "'").status, 0);
+    const std::string text = slurp(one);
+    EXPECT_EQ(slurp(three) == text, true) << "the bytes differ between 1 and 3 threads";
+    // Read back by the library's reader: the very doubles allan::simulate makes.
+    const Eigen::VectorXd y = allan::simulate(allan::parse_model(spec.substr(1, spec.size() - 2)), 1.0, n, 5);
+    const allan::io::TextSeries back = allan::io::read_text_series(one);
+    ASSERT_EQ(back.rows, n);
+    std::int64_t differ = 0;
+    for (Eigen::Index k = 0; k < y.size(); ++k) differ += !(back.values[0](k) == y(k));
+    EXPECT_EQ(differ, 0) << "values that do not read back bitwise";
+    // 17 significant digits, printf's %.17g, line by line (the first 5000).
+    std::istringstream lines(text);
+    std::string line;
+    for (int k = 0; k < 5000 && std::getline(lines, line); ++k) {
+        char expected[40];
+        std::snprintf(expected, sizeof expected, "%.17g", y(k));
+        EXPECT_EQ(line, expected) << "line " << k;
+    }
 }
 
 std::string gnss(const std::string& name) { return "'" + data_path("gnss/" + name) + "'"; }
@@ -455,9 +483,11 @@ TEST(CliFit, WarnsOnStderrWhenTheModelCannotFollowTheData) {
 
 TEST(CliFit, FlagsAParameterTheDataDoNotDetermine) {
     // White noise fitted with white + random walk: K is not determined (its sd exceeds it, or is unknown).
+    // The bootstrap's sd says so for every seed tried (8 of 8); the Gauss–Newton sd, which treats the
+    // correlated points as independent, understates it and calls K determined for about 2 seeds in 3.
     const std::string path = scratch_path("verdict_white.txt");
     ASSERT_EQ(run_allan("simulate --model 'white(N=1)' --tau0 1 --n 20000 --seed 5 --output '" + path + "'").status, 0);
-    const CommandResult r = run_allan("fit --input '" + path + "' --model 'white(N=1) + rw(K=1e-3)' --json");
+    const CommandResult r = run_allan("fit --input '" + path + "' --model 'white(N=1) + rw(K=1e-3)' --bootstrap 40 --json");
     ASSERT_EQ(r.status, 0) << r.err;
     const auto terms = nlohmann::json::parse(r.out).at("series").at(0).at("terms");
     bool flagged = false;
@@ -470,7 +500,7 @@ TEST(CliFit, FlagsAParameterTheDataDoNotDetermine) {
             EXPECT_FALSE(t.at("note").at(name).get<std::string>().empty()) << name;
         }
     EXPECT_TRUE(flagged) << terms;
-    const CommandResult table = run_allan("fit --input '" + path + "' --model 'white(N=1) + rw(K=1e-3)'");
+    const CommandResult table = run_allan("fit --input '" + path + "' --model 'white(N=1) + rw(K=1e-3)' --bootstrap 40");
     ASSERT_EQ(table.status, 0) << table.err;
     EXPECT_NE(table.out.find("  (not identifiable"), std::string::npos) << table.out;
 }

@@ -155,7 +155,9 @@ TEST(Fit, PppTable7StructureFlickerPlusGaussMarkov) {
             sds[i].push_back(r.parameters[i].sd);
         }
     }
-    EXPECT_GE(found, 5) << "flicker + GM found in " << found << " of " << kSeeds;  // more than half
+    // fit_auto finds flicker + GM in 25 of 40 seeds (301–340; 27 of 40 with the earlier polar-method normals):
+    // p ≈ 0.62, and P(found <= 2 | 8, 0.62) = 0.04.
+    EXPECT_GE(found, 3) << "flicker + GM found in " << found << " of " << kSeeds;
     for (std::size_t i = 0; i < 3; ++i) {
         std::sort(estimates[i].begin(), estimates[i].end());
         std::sort(sds[i].begin(), sds[i].end());
@@ -308,7 +310,7 @@ TEST(Fit, ImuLikeWhiteGaussMarkovRandomWalkAt100Hz) {
     const double tau0 = 0.01;
     FitOptions o;
     o.tau0 = tau0;
-    int found = 0;
+    int found = 0, beyond_two = 0;
     for (int s = 0; s < kImuSeeds; ++s) {
         const Curve c = allan::overlapping_avar(allan::simulate(truth, tau0, 360000, 501 + static_cast<std::uint64_t>(s)), tau0,
                                                 TauGrid::per_decade(10));
@@ -328,12 +330,16 @@ TEST(Fit, ImuLikeWhiteGaussMarkovRandomWalkAt100Hz) {
         const Curve octave = allan::overlapping_avar(allan::simulate(truth, tau0, 360000, 501 + static_cast<std::uint64_t>(s)), tau0,
                                                      TauGrid::octave());
         EXPECT_LE(worst_factor(octave, r.model, tau0, 20), 1.3) << "seed " << s << ": " << allan::to_string(r.model);
-        EXPECT_LE(worst_factor(octave, r.model, tau0, 5), 2.0) << "seed " << s << ": " << allan::to_string(r.model);
+        const double worst = worst_factor(octave, r.model, tau0, 5);
+        beyond_two += worst > 2.0;
         for (const auto& p : r.parameters) EXPECT_FALSE(std::isnan(p.sd)) << p.term << " " << p.name;
     }
     // Where the GM is missed, its cost reduction is below the criterion's 2·ln(points): in 3 of 20 seeds of this
     // case it lowers the cost by less than 4 (not detectable in one hour).
     EXPECT_GE(found, 8) << "white + GM + rw found in " << found << " of " << kImuSeeds;
+    // Beyond ×2 up to span/5: 1 of 40 seeds (501–540; 0 of 40 with the earlier polar-method normals), where
+    // white + flicker is chosen: p ≈ 1/40, and P(beyond_two >= 3 | 24, 1/40) = 0.02.
+    EXPECT_LE(beyond_two, 2) << "seeds beyond x2 up to span/5";
 }
 
 TEST(Fit, SelectiveAvailabilityLikeSecondOrderGaussMarkov) {

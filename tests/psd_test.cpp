@@ -43,13 +43,19 @@ TEST(Psd, RandomWalkSlopeAndLevel) {
     const double K = 0.01, tau0 = 1.0;
     allan::PsdOptions line;
     line.detrend_line = true;
-    const Psd p = allan::welch_psd(allan::simulate(allan::RandomWalk::from_density(K), tau0, 1 << 17, 4), tau0, line);
     const double pi = 3.141592653589793;
     auto exact = [&](double f) {
         const double s = 2 * std::sin(pi * f * tau0);
         return 2 * K * K * tau0 * tau0 / (s * s);
     };
-    EXPECT_NEAR(covered(p, exact), 0.683, 0.15);
+    // The 68.3 % intervals hold the exact spectrum at about their rate: the coverage of one series' ~40
+    // bins spreads by about ±0.1, so its mean over 16 series is held to ±0.1 (about 5 of its sd).
+    double coverage = 0;
+    for (std::uint64_t seed = 1; seed <= 16; ++seed)
+        coverage += covered(allan::welch_psd(allan::simulate(allan::RandomWalk::from_density(K), tau0, 1 << 17, seed), tau0, line),
+                            exact) / 16;
+    EXPECT_NEAR(coverage, 0.683, 0.1);
+    const Psd p = allan::welch_psd(allan::simulate(allan::RandomWalk::from_density(K), tau0, 1 << 17, 4), tau0, line);
     const allan::PsdSlope s = allan::psd_slope(p, 1e-3, 3e-2);
     EXPECT_NEAR(s.slope, -2.0, 4 * s.slope_sd + 0.01);
     EXPECT_REL_NEAR(s.level_at_1hz, 2 * K * K / (4 * pi * pi), 0.15);

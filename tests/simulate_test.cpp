@@ -1,16 +1,21 @@
 // The simulator (simulate.hpp) against the exact Allan variances of the sampled processes (written here
 // from DESIGN §3, independently of models.hpp), with the library's own EDF bands, over several seeds.
 
+#include <allan/parallel.hpp>
 #include <allan/simulate.hpp>
 #include <allan/variance.hpp>
 
 #include "support/matchers.hpp"
 
+#include <boost/random/normal_distribution.hpp>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <complex>
 #include <cstdint>
 #include <functional>
+#include <random>
 #include <string>
 #include <utility>
 #include <vector>
@@ -198,21 +203,141 @@ TEST(Simulate, SeedsReproduceAndDiffer) {
               1e-9);
 }
 
-TEST(Simulate, FirstSamplesOfAFixedSeedArePinned) {
-    // The transform from raw mt19937_64 words is ours (DESIGN §2): these are the first deviates of seed 1
-    // computed by hand from std::mt19937_64(1)'s first words with the polar method.
+TEST(Simulate, NormalsAreBoostsZigguratOnMt19937_64) {
+    // DESIGN §2: the deviates are Boost.Random's ziggurat driven by std::mt19937_64's words, so any
+    // platform with both reproduces them; uniform() takes one word, 53 bits of it.
     std::mt19937_64 bits(1);
-    auto uniform = [&] { return (static_cast<double>(bits() >> 11) + 0.5) * 0x1.0p-53; };
-    double u, v, s;
-    do {
-        u = 2 * uniform() - 1;
-        v = 2 * uniform() - 1;
-        s = u * u + v * v;
-    } while (s >= 1 || s == 0);
-    const double scale = std::sqrt(-2 * std::log(s) / s);
+    boost::random::normal_distribution<double> ziggurat;
     allan::detail::NormalGenerator g(1);
-    EXPECT_EQ(g(), u * scale);
-    EXPECT_EQ(g(), v * scale);
+    for (int k = 0; k < 10000; ++k) ASSERT_EQ(g(), ziggurat(bits)) << "draw " << k;
+    EXPECT_EQ(g.uniform(), (static_cast<double>(bits() >> 11) + 0.5) * 0x1.0p-53);
+    EXPECT_EQ(g(), ziggurat(bits));
+}
+
+// Φ(x), the standard normal distribution function.
+double normal_cdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
+
+TEST(Simulate, NormalsHaveTheFirstFourMomentsOfAStandardNormal) {
+    // n = 4e6 draws of seed 2024: the sample mean, variance, skewness and excess kurtosis within 5 of their
+    // standard errors under normality, √(1/n), √(2/n), √(6/n) and √(24/n) (Kendall & Stuart, vol. 1, §10.5).
+    constexpr std::int64_t n = 4000000;
+    allan::detail::NormalGenerator g(2024);
+    double s1 = 0, s2 = 0, s3 = 0, s4 = 0;
+    for (std::int64_t k = 0; k < n; ++k) {
+        const double x = g(), x2 = x * x;
+        s1 += x, s2 += x2, s3 += x2 * x, s4 += x2 * x2;
+    }
+    const double nd = static_cast<double>(n), mean = s1 / nd;
+    const double m2 = s2 / nd - mean * mean, m3 = s3 / nd - 3 * mean * s2 / nd + 2 * mean * mean * mean;
+    const double m4 = s4 / nd - 4 * mean * s3 / nd + 6 * mean * mean * s2 / nd - 3 * mean * mean * mean * mean;
+    EXPECT_NEAR(mean, 0.0, 5 * std::sqrt(1 / nd));
+    EXPECT_NEAR(m2, 1.0, 5 * std::sqrt(2 / nd));
+    EXPECT_NEAR(m3 / std::pow(m2, 1.5), 0.0, 5 * std::sqrt(6 / nd));
+    EXPECT_NEAR(m4 / (m2 * m2) - 3, 0.0, 5 * std::sqrt(24 / nd));
+}
+
+TEST(Simulate, NormalsPassKolmogorovSmirnovAndTheirTailsHaveTheNormalFrequencies) {
+    // Kolmogorov–Smirnov against Φ over n = 4e6 draws: √n·D below 1.95, the 0.1 % point of Kolmogorov's
+    // distribution (1.949). Then the counts beyond ±3σ and ±4σ (the ziggurat's tail algorithm starts at
+    // 3.44σ) and in each tail alone: binomial, within 5 standard deviations of n·p.
+    constexpr std::int64_t n = 4000000;
+    allan::detail::NormalGenerator g(77);
+    std::vector<double> x(static_cast<std::size_t>(n));
+    for (double& v : x) v = g();
+    std::sort(x.begin(), x.end());
+    const double nd = static_cast<double>(n);
+    double d = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        const double f = normal_cdf(x[i]);
+        d = std::max({d, static_cast<double>(i + 1) / nd - f, f - static_cast<double>(i) / nd});
+    }
+    EXPECT_LT(std::sqrt(nd) * d, 1.95);
+    for (double t : {3.0, 4.0}) {
+        const auto below = static_cast<double>(std::lower_bound(x.begin(), x.end(), -t) - x.begin());
+        const auto above = static_cast<double>(x.end() - std::upper_bound(x.begin(), x.end(), t));
+        const double p = normal_cdf(-t);  // each tail
+        EXPECT_NEAR(below, nd * p, 5 * std::sqrt(nd * p * (1 - p))) << "below -" << t;
+        EXPECT_NEAR(above, nd * p, 5 * std::sqrt(nd * p * (1 - p))) << "above " << t;
+        EXPECT_NEAR(below + above, 2 * nd * p, 5 * std::sqrt(2 * nd * p * (1 - 2 * p))) << "beyond " << t;
+    }
+}
+
+TEST(Simulate, FftSizeIsTheSmallestMultipleOfFourWithFactorsTwoThreeFive) {
+    // Against a direct search: the first L >= n divisible by 4 whose other prime factors are 2, 3 and 5.
+    const auto smooth = [](std::int64_t L) {
+        if (L % 4 != 0) return false;
+        for (std::int64_t p : {2, 3, 5})
+            while (L % p == 0) L /= p;
+        return L == 1;
+    };
+    for (std::int64_t n = 1; n <= 5000; ++n) {
+        std::int64_t L = n;
+        while (!smooth(L)) ++L;
+        ASSERT_EQ(allan::detail::fft_size(n), L) << "n = " << n;
+    }
+    EXPECT_EQ(allan::detail::fft_size(1000000), 1000000);
+    EXPECT_EQ(allan::detail::fft_size(1000001), 1012500);
+}
+
+TEST(Simulate, FlickerTransferIsKasdinsFilterAtTheDftFrequencies) {
+    // (1 − e^{−iω})^{−1/2} evaluated with std::pow's principal branch, bin by bin.
+    const std::int64_t L = 360;
+    const std::vector<std::complex<double>> h = allan::detail::flicker_transfer(L);
+    ASSERT_EQ(h.size(), static_cast<std::size_t>(L / 2 + 1));
+    EXPECT_EQ(h[0], std::complex<double>(0.0));
+    for (std::int64_t k = 1; k <= L / 2; ++k) {
+        const double omega = 2 * kPi * static_cast<double>(k) / static_cast<double>(L);
+        const std::complex<double> expected = std::pow(1.0 - std::exp(std::complex<double>(0, -omega)), -0.5);
+        EXPECT_NEAR(std::abs(h[static_cast<std::size_t>(k)] - expected), 0.0, 1e-13 * std::abs(expected)) << "k = " << k;
+    }
+}
+
+TEST(Simulate, FourStepInverseFftIsTheRealInverseDft) {
+    // The flicker's real inverse FFT (four-step from 8192 points on) against Eigen's kissfft as one
+    // transform, and at 12 points against the DFT sum itself: max error within 1e-14 of the largest value.
+    for (std::int64_t L : {std::int64_t(12), std::int64_t(120), std::int64_t(8192), std::int64_t(9000), std::int64_t(1036800)}) {
+        std::vector<std::complex<double>> X(static_cast<std::size_t>(L / 2 + 1));
+        allan::detail::NormalGenerator g(static_cast<std::uint64_t>(L));
+        for (std::complex<double>& x : X) x = {g(), g()};
+        X.front() = X.front().real(), X.back() = X.back().real();  // a real series' DC and Nyquist bins
+        std::vector<double> four_step(static_cast<std::size_t>(L)), eigen(static_cast<std::size_t>(L));
+        const allan::detail::FourStepTables tables(L);
+        std::vector<std::complex<double>> packed = X;  // inverse() packs the spectrum in place
+        allan::detail::FlickerFft(tables).inverse(packed.data(), four_step.data());
+        Eigen::FFT<double> fft;
+        fft.SetFlag(Eigen::FFT<double>::Unscaled);
+        fft.inv(eigen.data(), X.data(), static_cast<Eigen::Index>(L));
+        double largest = 0, error = 0;
+        for (std::size_t i = 0; i < eigen.size(); ++i)
+            largest = std::max(largest, std::abs(eigen[i])), error = std::max(error, std::abs(four_step[i] - eigen[i]));
+        EXPECT_LE(error, 1e-14 * largest) << "L = " << L;
+        if (L == 12)
+            for (std::int64_t n = 0; n < L; ++n) {  // y_n = X_0 + X_{L/2}(−1)^n + 2 Re Σ_{0<k<L/2} X_k e^{2πink/L}
+                double y = X.front().real() + X.back().real() * (n % 2 ? -1 : 1);
+                for (std::int64_t k = 1; k < L / 2; ++k)
+                    y += 2 * std::real(X[static_cast<std::size_t>(k)] * std::exp(std::complex<double>(0, 2 * kPi * static_cast<double>(n * k) / 12.0)));
+                EXPECT_NEAR(four_step[static_cast<std::size_t>(n)], y, 1e-13) << "n = " << n;
+            }
+    }
+}
+
+TEST(Simulate, ACacheChangesNoBitWhateverTheThreadsAndLengths) {
+    // One cache shared by 3 threads over series of two lengths (and a model with two flicker terms): each
+    // series bitwise the one simulate() makes with a cache of its own.
+    const Model m{{allan::WhiteNoise::from_density(1), allan::FlickerNoise::from_coefficient(2),
+                   allan::GaussMarkov::from_sigma(10, 1), allan::FlickerNoise::from_coefficient(0.5)}};
+    const std::int64_t lengths[] = {30000, 4097};
+    allan::SimulationCache cache;
+    std::vector<Eigen::VectorXd> shared(12);
+    {
+        const allan::ScopedThreads three(3);
+        allan::detail::parallel_for(12, [&](std::int64_t i) {
+            shared[static_cast<std::size_t>(i)] = allan::simulate(m, 1.0, lengths[i % 2], 100 + static_cast<std::uint64_t>(i), cache);
+        });
+    }
+    for (std::int64_t i = 0; i < 12; ++i)
+        EXPECT_EQ(shared[static_cast<std::size_t>(i)], allan::simulate(m, 1.0, lengths[i % 2], 100 + static_cast<std::uint64_t>(i)))
+            << "series " << i;
 }
 
 TEST(Simulate, BadArgumentsThrow) {
@@ -224,6 +349,8 @@ TEST(Simulate, BadArgumentsThrow) {
     EXPECT_EQ(allan::simulation_bytes(allan::Model{{white}}, 1000), 8000.0);
     EXPECT_THROW(allan::simulate(allan::WhiteNoise::from_density(-1), 1.0, 10, 1), allan::invalid_argument);
     EXPECT_THROW(allan::simulate(allan::GaussMarkov::from_sigma(0, 1), 1.0, 10, 1), allan::invalid_argument);
+    // Eigen's FFT takes an int length: a flicker term is refused beyond 2^30 samples, before any allocation.
+    EXPECT_THROW(allan::simulate(allan::FlickerNoise::from_coefficient(1), 1.0, (std::int64_t(1) << 30) + 1, 1), allan::invalid_argument);
 }
 
 }  // namespace

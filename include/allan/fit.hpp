@@ -557,12 +557,12 @@ inline TauGrid fitted_grid(const std::vector<Point>& points) {
 /// One bootstrap replica: `samples` rate samples of `fitted` simulated from `seed`, its statistic at the
 /// fitted points' m only and without intervals, fitted from `fitted`; ln|p| of each fitted parameter, in
 /// the fit's order. The replica's points keep the data's EDF (so their weights and log bias): the fit's
-/// weights are fixed from the data, and a replica repeats that fit on new variances. Throws
-/// invalid_argument when the replica cannot be fitted.
+/// weights are fixed from the data, and a replica repeats that fit on new variances. `cache` is shared by
+/// the replicas (one length). Throws invalid_argument when the replica cannot be fitted.
 inline Eigen::VectorXd bootstrap_replica(const Model& fitted, Statistic stat, const std::vector<Point>& points, const TauGrid& grid,
                                          std::int64_t samples, double tau0, const Identifiable& range, double min_edf,
-                                         std::uint64_t seed) {
-    const Eigen::VectorXd y = simulate(fitted, tau0, samples, seed);
+                                         std::uint64_t seed, SimulationCache& cache) {
+    const Eigen::VectorXd y = simulate(fitted, tau0, samples, seed, cache);
     const Curve c = statistic_curve(stat, y, tau0, grid, DataKind::rate, IntervalOptions::none());
     std::vector<Point> replica;
     replica.reserve(points.size());
@@ -588,13 +588,14 @@ inline std::vector<std::optional<Eigen::VectorXd>> bootstrap_replicas(const Mode
                                                                       double min_edf, std::uint64_t seed, int count,
                                                                       const std::function<void(int, int)>& progress) {
     const TauGrid grid = fitted_grid(points);
+    SimulationCache cache;  // the flicker's transfer function and FFT plans, made once for all replicas
     std::vector<std::optional<Eigen::VectorXd>> slots(static_cast<std::size_t>(std::max(count, 0)));
     std::mutex progress_mutex;
     int done = 0;
     parallel_for(count, [&](std::int64_t b) {
         try {
             slots[static_cast<std::size_t>(b)] =
-                bootstrap_replica(fitted, stat, points, grid, samples, tau0, range, min_edf, seed + static_cast<std::uint64_t>(b));
+                bootstrap_replica(fitted, stat, points, grid, samples, tau0, range, min_edf, seed + static_cast<std::uint64_t>(b), cache);
         } catch (const invalid_argument&) {
             // a replica too short for the structure: counted by the caller
         }

@@ -261,8 +261,9 @@ inline PredictiveCheck predictive_check(const Curve& curve, const Model& model, 
     std::vector<std::vector<double>> dev(n, std::vector<double>(static_cast<std::size_t>(replicas)));
     std::mutex progress_mutex;
     int done = 0;
+    SimulationCache cache;  // the flicker's transfer function and FFT plans, made once for all replicas
     detail::parallel_for(replicas, [&](std::int64_t b) {
-        const Eigen::VectorXd y = simulate(model, curve.tau0, count, seed + static_cast<std::uint64_t>(b));
+        const Eigen::VectorXd y = simulate(model, curve.tau0, count, seed + static_cast<std::uint64_t>(b), cache);
         Curve c;
         try {
             c = statistic_curve(curve.stat, y, curve.tau0, grid, DataKind::rate, IntervalOptions::none());

@@ -29,6 +29,9 @@
 #include <cmath>
 #include <complex>
 #include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <variant>
 #include <vector>
@@ -37,17 +40,186 @@ namespace allan {
 
 namespace detail {
 
-/// The smallest even L >= n whose prime factors are 2, 3 and 5 (fast sizes for Eigen's kissfft).
+/// The smallest L >= n that is a multiple of 4 with no prime factor but 2, 3 and 5: Eigen's kissfft
+/// makes a real inverse FFT of such an L from one complex FFT of L/2 (a multiple of 4, else it takes the
+/// full complex transform), and its butterflies of 2, 3, 4 and 5 are the fast ones.
 inline std::int64_t fft_size(std::int64_t n) {
     std::int64_t best = 0;
     for (std::int64_t p5 = 1; p5 < 4 * n + 4; p5 *= 5)
         for (std::int64_t p3 = p5; p3 < 4 * n + 4; p3 *= 3) {
-            std::int64_t p = 2 * p3;
+            std::int64_t p = 4 * p3;
             while (p < n) p *= 2;
             if (best == 0 || p < best) best = p;
         }
     return best;
 }
+
+/// The largest flicker series: Eigen's FFT takes an int length, and L may reach about 1.07·n.
+inline constexpr std::int64_t max_flicker_count = std::int64_t(1) << 30;
+
+/// Kasdin & Walter's (1992) H(e^{iω}) = (1 − e^{−iω})^{−1/2} at the DFT frequencies ω_k = 2πk/L,
+/// k = 0 … L/2; bin 0 (the divergent DC) is removed. It depends on L alone: computed once per length.
+inline std::vector<std::complex<double>> flicker_transfer(std::int64_t L) {
+    std::vector<std::complex<double>> h(static_cast<std::size_t>(L / 2 + 1));
+    const double Ld = static_cast<double>(L);
+    for (std::int64_t k = 1; k <= L / 2; ++k) {
+        const double omega = 6.283185307179586 * static_cast<double>(k) / Ld;
+        // = (2 sin(ω/2))^{−1/2}·e^{−i(π−ω)/4}, the principal branch for 0 < ω <= π.
+        const double r = 1.0 / std::sqrt(2.0 * std::sin(0.5 * omega)), theta = -0.25 * (3.141592653589793 - omega);
+        h[static_cast<std::size_t>(k)] = {r * std::cos(theta), r * std::sin(theta)};
+    }
+    return h;
+}
+
+/// The real inverse DFT of L points (a multiple of 4) from its half spectrum X_0 … X_{L/2}, unscaled:
+/// y_n = Σ_k X_k e^{2πink/L} over the Hermitian spectrum. As Eigen's kissfft does it, the real transform is
+/// one complex inverse DFT of M = L/2 points of the packed spectrum (z_j = y_{2j} + i·y_{2j+1}); that
+/// transform is Bailey's four-step (J. Supercomputing 4, 1990): M = N1·N2, N2 transforms of N1 points, a
+/// twiddle, N1 transforms of N2 points, each small enough for the cache. (kissfft's one transform of
+/// 5e5 points streams from memory at every stage: about twice as slow.) These are its constant tables.
+struct FourStepTables {
+    explicit FourStepTables(std::int64_t length) : L(length), M(length / 2) {
+        // N1 ≈ √M from M's factors (2, 3, 5: fft_size), largest first into the smaller side.
+        std::int64_t rest = M;
+        for (std::int64_t p : {5, 3, 2})
+            while (rest % p == 0) {
+                rest /= p;
+                (n1 <= n2 ? n1 : n2) *= p;
+            }
+        if (M < 4096) n1 = 1, n2 = M;  // small: one transform
+        const double pi = 3.141592653589793, Md = static_cast<double>(M);
+        pack.resize(static_cast<std::size_t>(M / 2 + 1));
+        for (std::int64_t k = 1; k <= M / 2; ++k) {  // i·e^{iπk/M} (Eigen's conj of its real twiddle)
+            const double a = pi * static_cast<double>(k) / Md;
+            pack[static_cast<std::size_t>(k)] = {-std::sin(a), std::cos(a)};
+        }
+        if (n1 > 1) {
+            twiddle.resize(static_cast<std::size_t>(M));
+            for (std::int64_t i = 0; i < n1; ++i)
+                for (std::int64_t k = 0; k < n2; ++k) {  // e^{2πi·i·k/M}, the product reduced mod M exactly
+                    const double a = 2 * pi * static_cast<double>((i * k) % M) / Md;
+                    twiddle[static_cast<std::size_t>(i * n2 + k)] = {std::cos(a), std::sin(a)};
+                }
+        }
+    }
+    std::int64_t L, M, n1 = 1, n2 = 1;
+    std::vector<std::complex<double>> pack, twiddle;
+};
+
+/// The four-step transform's plans and buffers. Eigen's FFT objects keep scratch space, so one series uses
+/// a plan at a time; every plan of a length computes bitwise the same values.
+class FlickerFft {
+public:
+    explicit FlickerFft(const FourStepTables& tables) : t_(tables) {
+        fft1_.SetFlag(Eigen::FFT<double>::Unscaled);
+        fft2_.SetFlag(Eigen::FFT<double>::Unscaled);
+    }
+
+    /// y[0 … L) from X[0 … L/2], which it overwrites (the packed spectrum is made in place).
+    void inverse(std::complex<double>* X, double* y) {
+        using C = std::complex<double>;
+        const auto M = static_cast<std::size_t>(t_.M), n1 = static_cast<std::size_t>(t_.n1), n2 = static_cast<std::size_t>(t_.n2);
+        const C dc = X[0], nyquist = X[M];
+        for (std::size_t k = 1; k <= M / 2; ++k) {
+            const C fk = X[k], fnkc = std::conj(X[M - k]), even = fk + fnkc, odd = (fk - fnkc) * t_.pack[k];
+            X[k] = even + odd;
+            X[M - k] = std::conj(even - odd);
+        }
+        X[0] = C(dc.real() + nyquist.real(), dc.real() - nyquist.real());
+        const auto put = [y](std::size_t j, const C& v) { y[2 * j] = v.real(), y[2 * j + 1] = v.imag(); };
+        work_.resize(M);
+        if (n1 == 1) {
+            fft2_.inv(work_.data(), X, static_cast<Eigen::Index>(M));
+            for (std::size_t j = 0; j < M; ++j) put(j, work_[j]);
+            return;
+        }
+        // z[i + N1·j] = Σ_k e^{2πi·jk/N2}·e^{2πi·ik/M}·Σ_l Z[N2·l + k]·e^{2πi·il/N1}, in tiles of T columns
+        // (then rows), so that the strided reads and writes use whole cache lines.
+        constexpr std::size_t T = 8;
+        tile_in_.resize(T * std::max(n1, n2));
+        tile_out_.resize(T * std::max(n1, n2));
+        for (std::size_t k0 = 0; k0 < n2; k0 += T) {
+            const std::size_t t = std::min(T, n2 - k0);
+            for (std::size_t l = 0; l < n1; ++l)
+                for (std::size_t c = 0; c < t; ++c) tile_in_[c * n1 + l] = X[l * n2 + k0 + c];
+            for (std::size_t c = 0; c < t; ++c)
+                fft1_.inv(tile_out_.data() + c * n1, tile_in_.data() + c * n1, static_cast<Eigen::Index>(n1));
+            for (std::size_t i = 0; i < n1; ++i)
+                for (std::size_t c = 0; c < t; ++c) work_[i * n2 + k0 + c] = tile_out_[c * n1 + i] * t_.twiddle[i * n2 + k0 + c];
+        }
+        for (std::size_t i0 = 0; i0 < n1; i0 += T) {
+            const std::size_t t = std::min(T, n1 - i0);
+            for (std::size_t c = 0; c < t; ++c)
+                fft2_.inv(tile_out_.data() + c * n2, work_.data() + (i0 + c) * n2, static_cast<Eigen::Index>(n2));
+            for (std::size_t j = 0; j < n2; ++j)
+                for (std::size_t c = 0; c < t; ++c) put(i0 + c + n1 * j, tile_out_[c * n2 + j]);
+        }
+    }
+
+    std::int64_t length() const { return t_.L; }
+    std::vector<std::complex<double>> spectrum;  // the caller's buffers, kept with the plan
+    std::vector<double> series;
+
+private:
+    const FourStepTables& t_;
+    Eigen::FFT<double> fft1_, fft2_;
+    std::vector<std::complex<double>> work_, tile_in_, tile_out_;
+};
+
+/// What every flicker series of FFT length L shares: the transfer function and the FFT's tables.
+struct FlickerTables {
+    explicit FlickerTables(std::int64_t L) : transfer(flicker_transfer(L)), fft(L) {}
+    std::vector<std::complex<double>> transfer;
+    FourStepTables fft;
+};
+
+}  // namespace detail
+
+/// What simulate() reuses between series of one length, such as a bootstrap's replicas: the flicker
+/// filter's transfer function and FFT plans (their twiddle tables and buffers). One cache may serve
+/// several threads at once; the series are bitwise those simulate() makes without it. With a flicker
+/// term it holds about 28 bytes per FFT point, and 24 more per thread that used it, until destroyed.
+class SimulationCache {
+public:
+    SimulationCache() = default;
+    SimulationCache(const SimulationCache&) = delete;
+    SimulationCache& operator=(const SimulationCache&) = delete;
+
+    /// For simulate(): the flicker's tables at FFT length L, computed on first use.
+    const detail::FlickerTables& flicker_tables(std::int64_t L) {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        std::unique_ptr<const detail::FlickerTables>& t = tables_[L];
+        if (!t) t = std::make_unique<const detail::FlickerTables>(L);
+        return *t;  // the map never erases: the reference lives as long as the cache
+    }
+
+    /// For simulate(): an FFT plan of length L for one series; hand it back with give_back().
+    std::unique_ptr<detail::FlickerFft> take_fft(std::int64_t L) {
+        const detail::FlickerTables& tables = flicker_tables(L);
+        {
+            const std::lock_guard<std::mutex> lock(mutex_);
+            for (auto it = idle_.begin(); it != idle_.end(); ++it)
+                if ((*it)->length() == L) {
+                    std::unique_ptr<detail::FlickerFft> fft = std::move(*it);
+                    idle_.erase(it);
+                    return fft;
+                }
+        }
+        return std::make_unique<detail::FlickerFft>(tables.fft);
+    }
+
+    void give_back(std::unique_ptr<detail::FlickerFft> fft) {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        idle_.push_back(std::move(fft));
+    }
+
+private:
+    std::mutex mutex_;
+    std::map<std::int64_t, std::unique_ptr<const detail::FlickerTables>> tables_;
+    std::vector<std::unique_ptr<detail::FlickerFft>> idle_;
+};
+
+namespace detail {
 
 inline void add_white(Eigen::VectorXd& y, const WhiteNoise& t, double tau0, NormalGenerator& normal) {
     models::check(t, "simulate: ");
@@ -92,27 +264,27 @@ inline void add_gm2(Eigen::VectorXd& y, const SecondOrderGaussMarkov& t, double 
     }
 }
 
-inline void add_flicker(Eigen::VectorXd& y, const FlickerNoise& t, NormalGenerator& normal) {
+inline void add_flicker(Eigen::VectorXd& y, const FlickerNoise& t, NormalGenerator& normal, SimulationCache& cache) {
     models::check(t, "simulate: ");
-    const std::int64_t n = y.size(), L = fft_size(n);
-    // Spectrum of white noise of variance B² (E|W_k|² = L·B²) times Kasdin's transfer function at the DFT
-    // frequencies ω_k = 2πk/L; bin 0 (the divergent DC) is removed.
-    std::vector<std::complex<double>> spectrum(static_cast<std::size_t>(L / 2 + 1));
-    const double Ld = static_cast<double>(L);
-    for (std::int64_t k = 1; k <= L / 2; ++k) {
-        const double omega = 6.283185307179586 * static_cast<double>(k) / Ld;
-        // (1 − e^{−iω})^{−1/2} = (2 sin(ω/2))^{−1/2}·e^{−i(π−ω)/4}, the principal branch for 0 < ω <= π.
-        const std::complex<double> h = std::polar(1.0 / std::sqrt(2.0 * std::sin(0.5 * omega)), -0.25 * (3.141592653589793 - omega));
-        const double a = normal(), b = normal();
-        const std::complex<double> w = k == L / 2 ? std::complex<double>(std::sqrt(Ld) * t.B * a, 0.0)
-                                                  : std::sqrt(Ld / 2.0) * t.B * std::complex<double>(a, b);
-        spectrum[static_cast<std::size_t>(k)] = h * w;
+    const std::int64_t n = y.size(), L = fft_size(n);  // n <= max_flicker_count: simulate() checked it
+    const std::vector<std::complex<double>>& h = cache.flicker_tables(L).transfer;
+    std::unique_ptr<FlickerFft> plan = cache.take_fft(L);
+    // Spectrum of white noise of variance B² (E|W_k|² = L·B²) times the transfer function, with the
+    // inverse FFT's 1/L folded in: W_k/L = B/√(2L)·(a + ib), and at the Nyquist bin B/√L·a (real).
+    std::vector<std::complex<double>>& spectrum = plan->spectrum;
+    spectrum.resize(static_cast<std::size_t>(L / 2 + 1));
+    spectrum[0] = 0.0;
+    const double s = t.B / std::sqrt(2.0 * static_cast<double>(L));
+    for (std::size_t k = 1; k < static_cast<std::size_t>(L / 2); ++k) {
+        const double a = s * normal(), b = s * normal();
+        spectrum[k] = {h[k].real() * a - h[k].imag() * b, h[k].real() * b + h[k].imag() * a};
     }
-    Eigen::FFT<double> fft;
-    fft.SetFlag(Eigen::FFT<double>::HalfSpectrum);
-    std::vector<double> series;
-    fft.inv(series, spectrum, static_cast<Eigen::Index>(L));  // includes the 1/L
-    for (std::int64_t k = 0; k < n; ++k) y(k) += series[static_cast<std::size_t>(k)];
+    const std::size_t nyquist = static_cast<std::size_t>(L / 2);
+    spectrum[nyquist] = h[nyquist] * (t.B / std::sqrt(static_cast<double>(L)) * normal());
+    plan->series.resize(static_cast<std::size_t>(L));
+    plan->inverse(spectrum.data(), plan->series.data());
+    for (std::int64_t k = 0; k < n; ++k) y(k) += plan->series[static_cast<std::size_t>(k)];
+    cache.give_back(std::move(plan));
 }
 
 inline void add_quantization(Eigen::VectorXd& y, const Quantization& t, double tau0, NormalGenerator& normal) {
@@ -137,7 +309,7 @@ inline void add_sinusoid(Eigen::VectorXd& y, const Sinusoid& t, double tau0, Nor
         y(k) += t.A * std::sin(6.283185307179586 * t.f0 * tau0 * static_cast<double>(k) + phase);
 }
 
-inline void add_term(Eigen::VectorXd& y, const Term& term, double tau0, std::uint64_t seed) {
+inline void add_term(Eigen::VectorXd& y, const Term& term, double tau0, std::uint64_t seed, SimulationCache& cache) {
     NormalGenerator normal(seed);
     std::visit(
         [&](const auto& t) {
@@ -145,7 +317,7 @@ inline void add_term(Eigen::VectorXd& y, const Term& term, double tau0, std::uin
             if constexpr (std::is_same_v<T, WhiteNoise>) add_white(y, t, tau0, normal);
             else if constexpr (std::is_same_v<T, RandomWalk>) add_random_walk(y, t, tau0, normal);
             else if constexpr (std::is_same_v<T, GaussMarkov>) add_gauss_markov(y, t, tau0, normal);
-            else if constexpr (std::is_same_v<T, FlickerNoise>) add_flicker(y, t, normal);
+            else if constexpr (std::is_same_v<T, FlickerNoise>) add_flicker(y, t, normal, cache);
             else if constexpr (std::is_same_v<T, Quantization>) add_quantization(y, t, tau0, normal);
             else if constexpr (std::is_same_v<T, RateRamp>) add_ramp(y, t, tau0);
             else if constexpr (std::is_same_v<T, SecondOrderGaussMarkov>) add_gm2(y, t, tau0, normal);
@@ -184,14 +356,25 @@ inline void check_simulation(double tau0, std::int64_t count) {
 }  // namespace detail
 
 /// `count` samples at interval tau0 [s] of a model (units of its terms, models.hpp), from `seed`.
-/// Throws invalid_argument for tau0 not finite and positive, count < 1 or above max_simulation_count, or a
-/// term's invalid parameter.
-inline Eigen::VectorXd simulate(const Model& model, double tau0, std::int64_t count, std::uint64_t seed) {
+/// `cache` keeps what series of one length share (SimulationCache); the series does not depend on it.
+/// Throws invalid_argument for tau0 not finite and positive, count < 1 or above max_simulation_count (with
+/// a flicker term, above 2^30), or a term's invalid parameter.
+inline Eigen::VectorXd simulate(const Model& model, double tau0, std::int64_t count, std::uint64_t seed, SimulationCache& cache) {
     detail::check_simulation(tau0, count);
+    for (const Term& t : model.terms)
+        if (std::holds_alternative<FlickerNoise>(t) && count > detail::max_flicker_count)
+            detail::throw_invalid_argument("simulate: a flicker term takes at most 2^30 samples (the FFT's int length), got " +
+                                           std::to_string(count));
     Eigen::VectorXd y = Eigen::VectorXd::Zero(count);
     for (std::size_t i = 0; i < model.terms.size(); ++i)
-        detail::add_term(y, model.terms[i], tau0, detail::split_mix64(seed + 0x9e3779b97f4a7c15ULL * (i + 1)));
+        detail::add_term(y, model.terms[i], tau0, detail::split_mix64(seed + 0x9e3779b97f4a7c15ULL * (i + 1)), cache);
     return y;
+}
+
+/// As above, with a cache of its own (each call computes the flicker's transfer function and FFT plan).
+inline Eigen::VectorXd simulate(const Model& model, double tau0, std::int64_t count, std::uint64_t seed) {
+    SimulationCache cache;
+    return simulate(model, tau0, count, seed, cache);
 }
 
 /// As above for a single term; the same as a model made of that term alone.

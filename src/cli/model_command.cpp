@@ -18,11 +18,13 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <iostream>
 #include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <thread>
 #include <variant>
 #include <vector>
 
@@ -113,8 +115,9 @@ void check_count(const Model& model, std::int64_t count) {
                                " GB, more than this machine's " + detail::models::number(std::floor(memory / 1e9)) + " GB of memory");
 }
 
-// Values [first, last) of y as text, one per line with 17 significant digits: std::to_chars with
-// precision 17 is printf's %.17g (C++17 [charconv.to.chars]), without its locale and format parsing.
+// Values [first, last) of y as text, one per line with 17 significant digits (DESIGN's contract; every
+// double reads back exactly): std::to_chars with precision 17 is printf's %.17g (C++17
+// [charconv.to.chars]), without its locale and format parsing.
 void append_text(std::string& out, const Eigen::VectorXd& y, Eigen::Index first, Eigen::Index last) {
     constexpr std::size_t widest = 26;  // "-1.2345678901234567e-308\n"
     out.resize(static_cast<std::size_t>(last - first) * widest);
@@ -141,25 +144,50 @@ void run_simulate(const SimulateOptions& o) {
         else
             std::cout.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
     };
-    // Blocks of a fixed size, formatted a wave at a time on the library's threads and written in order.
+    // Blocks of a fixed size, formatted a wave at a time on the library's threads and written in order; with
+    // more than one thread, a wave is written on a thread of its own while the next one is formatted.
     constexpr Eigen::Index block = 1 << 16;
     constexpr std::int64_t wave = 32;
-    std::vector<std::string> chunks(wave);
+    std::vector<std::string> chunks[2] = {std::vector<std::string>(wave), std::vector<std::string>(wave)};
     if (format == io::SeriesFormat::npy) write(io::npy_header(y.size(), io::SeriesFormat::f64));
-    for (Eigen::Index at = 0; at < y.size(); at += block * wave) {
-        const std::int64_t blocks = std::min<std::int64_t>(wave, (y.size() - at + block - 1) / block);
-        allan::detail::parallel_for(blocks, [&](std::int64_t b) {
-            const Eigen::Index first = at + b * block, last = std::min(y.size(), first + block);
-            std::string& chunk = chunks[static_cast<std::size_t>(b)];
-            if (format == io::SeriesFormat::text) {
-                append_text(chunk, y, first, last);
-            } else {
-                chunk.clear();
-                io::append_binary_values(chunk, y.data() + first, static_cast<std::size_t>(last - first),
-                                         format == io::SeriesFormat::f32 ? io::SeriesFormat::f32 : io::SeriesFormat::f64);
-            }
-        });
-        for (std::int64_t b = 0; b < blocks; ++b) write(chunks[static_cast<std::size_t>(b)]);
+    std::thread writer;
+    std::exception_ptr write_failure;
+    const auto finish_writing = [&] {
+        if (writer.joinable()) writer.join();
+        if (write_failure) std::rethrow_exception(write_failure);
+    };
+    try {
+        for (Eigen::Index at = 0, w = 0; at < y.size(); at += block * wave, ++w) {
+            const std::int64_t blocks = std::min<std::int64_t>(wave, (y.size() - at + block - 1) / block);
+            std::vector<std::string>& wave_chunks = chunks[w % 2];  // the other buffer may be being written
+            allan::detail::parallel_for(blocks, [&](std::int64_t b) {
+                const Eigen::Index first = at + b * block, last = std::min(y.size(), first + block);
+                std::string& chunk = wave_chunks[static_cast<std::size_t>(b)];
+                if (format == io::SeriesFormat::text) {
+                    append_text(chunk, y, first, last);
+                } else {
+                    chunk.clear();
+                    io::append_binary_values(chunk, y.data() + first, static_cast<std::size_t>(last - first),
+                                             format == io::SeriesFormat::f32 ? io::SeriesFormat::f32 : io::SeriesFormat::f64);
+                }
+            });
+            const auto write_wave = [&write, &wave_chunks, &write_failure, blocks] {
+                try {
+                    for (std::int64_t b = 0; b < blocks; ++b) write(wave_chunks[static_cast<std::size_t>(b)]);
+                } catch (...) {
+                    write_failure = std::current_exception();
+                }
+            };
+            finish_writing();  // the previous wave, from the other buffer
+            if (allan::threads() > 1)
+                writer = std::thread(write_wave);
+            else
+                write_wave();
+        }
+        finish_writing();
+    } catch (...) {
+        if (writer.joinable()) writer.join();
+        throw;
     }
     if (file) {
         file->commit();

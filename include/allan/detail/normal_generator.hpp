@@ -1,11 +1,15 @@
 #pragma once
 /// @file
 /// Standard normal deviates reproducible on every platform (DESIGN §2): raw 64-bit words of
-/// std::mt19937_64 (fully specified by the standard), turned into uniforms and then normals here, by
-/// Marsaglia's polar method (Marsaglia & Bray 1964), never by std::normal_distribution. The polar method
-/// needs only sqrt (exact in IEEE arithmetic) and log from the C library, and no sine or cosine.
+/// std::mt19937_64 (fully specified by the standard), turned into normals by Boost.Random's ziggurat
+/// (Marsaglia & Tsang 2000, with Boost's 128-layer tables: header-only, the tables are constants), never by
+/// std::normal_distribution, whose algorithm each standard library chooses. One word makes a deviate in
+/// about 99 % of draws (8 bits pick the layer and sign, 56 the abscissa); only the rare wedge and tail
+/// draws call exp or log, so the deviates are the same wherever the C library's exp and log agree to the
+/// last bit at the rejection test (always, in practice).
 
-#include <cmath>
+#include <boost/random/normal_distribution.hpp>
+
 #include <cstdint>
 #include <random>
 
@@ -26,28 +30,12 @@ public:
     /// Uniform in (0, 1), 53 random bits.
     double uniform() { return (static_cast<double>(bits_() >> 11) + 0.5) * 0x1.0p-53; }
 
-    /// A standard normal deviate; the method makes two, the second is kept for the next call.
-    double operator()() {
-        if (has_spare_) {
-            has_spare_ = false;
-            return spare_;
-        }
-        double u, v, s;
-        do {  // a uniform point in the unit disc (accepted with probability π/4)
-            u = 2.0 * uniform() - 1.0;
-            v = 2.0 * uniform() - 1.0;
-            s = u * u + v * v;
-        } while (s >= 1.0 || s == 0.0);
-        const double scale = std::sqrt(-2.0 * std::log(s) / s);
-        spare_ = v * scale;
-        has_spare_ = true;
-        return u * scale;
-    }
+    /// A standard normal deviate.
+    double operator()() { return normal_(bits_); }
 
 private:
     std::mt19937_64 bits_;
-    double spare_ = 0;
-    bool has_spare_ = false;
+    boost::random::normal_distribution<double> normal_;  // mean 0, sd 1: the ziggurat's own deviate
 };
 
 }  // namespace allan::detail
