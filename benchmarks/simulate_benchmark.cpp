@@ -19,20 +19,19 @@ namespace {
 const allan::Model kFourTerms{{allan::WhiteNoise::from_density(3.9e-3), allan::RandomWalk::from_density(1e-5),
                                allan::GaussMarkov::from_sigma(175.4, 9.1e-3), allan::FlickerNoise::from_coefficient(1e-3)}};
 
-void BM_SimulateFourTerms(benchmark::State& state) {
+// range(0) samples of `model` per iteration, from seed 1.
+void simulate_each_iteration(benchmark::State& state, const allan::Model& model) {
     for (auto _ : state) {
-        const Eigen::VectorXd y = allan::simulate(kFourTerms, 1.0, state.range(0), 1);
+        const Eigen::VectorXd y = allan::simulate(model, 1.0, state.range(0), 1);
         benchmark::DoNotOptimize(y.data());
     }
     state.SetItemsProcessed(state.iterations() * state.range(0));
 }
 
+void BM_SimulateFourTerms(benchmark::State& state) { simulate_each_iteration(state, kFourTerms); }
+
 void BM_SimulateFlicker(benchmark::State& state) {
-    for (auto _ : state) {
-        const Eigen::VectorXd y = allan::simulate(allan::FlickerNoise::from_coefficient(1.0), 1.0, state.range(0), 1);
-        benchmark::DoNotOptimize(y.data());
-    }
-    state.SetItemsProcessed(state.iterations() * state.range(0));
+    simulate_each_iteration(state, allan::Model{{allan::FlickerNoise::from_coefficient(1.0)}});
 }
 
 // Replicas of one length share a cache (the transfer function and FFT plans): as fit's bootstrap runs them.
@@ -48,11 +47,7 @@ void BM_SimulateFlickerCached(benchmark::State& state) {
 }
 
 void BM_SimulateWhite(benchmark::State& state) {
-    for (auto _ : state) {
-        const Eigen::VectorXd y = allan::simulate(allan::WhiteNoise::from_density(1.0), 1.0, state.range(0), 1);
-        benchmark::DoNotOptimize(y.data());
-    }
-    state.SetItemsProcessed(state.iterations() * state.range(0));
+    simulate_each_iteration(state, allan::Model{{allan::WhiteNoise::from_density(1.0)}});
 }
 
 void BM_NormalDeviates(benchmark::State& state) {
