@@ -222,3 +222,67 @@ TEST(BinarySeries, WritersGiveTheBytesOfTheFormat) {
 }
 
 }  // namespace
+
+namespace {
+
+// Writes `bytes` to a scratch file named `name` and returns its path.
+std::string scratch_file(const std::string& name, const std::string& bytes) {
+    const std::string path = allan::test::scratch_path(name);
+    std::ofstream(path, std::ios::binary) << bytes;
+    return path;
+}
+
+TEST(BinarySeries, Float64ColumnsAreReadInPlaceAsTheCopyReadsThem) {
+    using allan::io::map_binary_columns;
+    std::string f8, f4;
+    for (double v : kValues) put_f64(f8, v);
+    for (double v : kValues) put_f32(f4, static_cast<float>(std::abs(v) < 1e38 ? v : 0.5));
+    const auto in_place = map_binary_columns(scratch_file("place.f64", f8), SeriesFormat::f64);
+    ASSERT_TRUE(in_place.has_value());
+    expect_same(Eigen::VectorXd((*in_place)[0].values()), kValues);
+    // A Fortran-order array: each column lies in one piece; C order does not, float32 needs a conversion.
+    const int rows = 4, cols = 2;
+    auto a = [](int i, int j) { return j == 1 && i == 2 ? kNaN : 3.25 * i - j; };
+    std::string fortran, c_order;
+    for (int j = 0; j < cols; ++j)
+        for (int i = 0; i < rows; ++i) put_f64(fortran, a(i, j));
+    for (int i = 0; i < rows; ++i)
+        for (int j = 0; j < cols; ++j) put_f64(c_order, a(i, j));
+    const std::string f_path = scratch_file("place_f.npy", npy(1, "{'descr': '<f8', 'fortran_order': True, 'shape': (4, 2), }", fortran));
+    const auto columns = map_binary_columns(f_path, SeriesFormat::npy, {2, 1});
+    ASSERT_TRUE(columns.has_value());
+    const auto copied = read_binary_series(f_path, SeriesFormat::npy, {2, 1});
+    for (std::size_t k = 0; k < 2; ++k) {
+        std::vector<double> want(copied.values[k].data(), copied.values[k].data() + copied.values[k].size());
+        expect_same(Eigen::VectorXd((*columns)[k].values()), want);
+    }
+    EXPECT_FALSE(map_binary_columns(scratch_file("place_c.npy", npy(1, "{'descr': '<f8', 'fortran_order': False, 'shape': (4, 2), }", c_order)),
+                                    SeriesFormat::npy, {1})
+                     .has_value());
+    EXPECT_FALSE(map_binary_columns(scratch_file("place.f32", f4), SeriesFormat::f32).has_value());
+    EXPECT_FALSE(map_binary_columns("-", SeriesFormat::f64).has_value());
+}
+
+TEST(BinarySeries, InPlaceReadingRefusesWhatTheCopyRefuses) {
+    using allan::io::map_binary_columns;
+    std::string bytes;
+    for (double v : {1.0, kNaN, 2.0, std::numeric_limits<double>::infinity()}) put_f64(bytes, v);
+    const std::string path = scratch_file("place_bad.f64", bytes);
+    const auto message = [](auto&& read) {
+        try {
+            read();
+        } catch (const allan::parse_error& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    const std::string copied = message([&] { read_binary_series(path, SeriesFormat::f64); });
+    EXPECT_NE(copied.find("byte 24 (sample 4): infinite value"), std::string::npos) << copied;
+    EXPECT_EQ(message([&] { map_binary_columns(path, SeriesFormat::f64); }), copied);
+    const std::string odd = scratch_file("place_odd.f64", std::string(12, '\0'));
+    EXPECT_NE(message([&] { map_binary_columns(odd, SeriesFormat::f64); }).find("12 bytes is not a multiple of 8"), std::string::npos);
+    // An empty file is not mapped: the copy says why ("no samples").
+    EXPECT_FALSE(map_binary_columns(scratch_file("place_empty.f64", ""), SeriesFormat::f64).has_value());
+}
+
+}  // namespace

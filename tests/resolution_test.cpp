@@ -8,6 +8,7 @@
 
 #include <allan/fit.hpp>
 #include <allan/model_spec.hpp>
+#include <allan/parallel.hpp>
 #include <allan/variance.hpp>
 #include <allan/resolution.hpp>
 #include <allan/simulate.hpp>
@@ -15,6 +16,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <algorithm>
 #include <cstdint>
 #include <string>
@@ -176,6 +178,50 @@ TEST(Resolution, BucketedLevelsEqualTheSortedRule) {
         std::vector<double> sorted(x->data(), x->data() + x->size());
         std::sort(sorted.begin(), sorted.end());
         EXPECT_EQ(bucketed, allan::detail::resolution::levels(sorted, merge));
+    }
+}
+
+// Gaps at and around the merge distance and the bucket edges (a third of it), each level repeated so that
+// the buckets are used, shuffled: the bucketed levels are the sorted rule's, at one thread and at three.
+TEST(Resolution, BucketedLevelsEqualTheSortedRuleAtTheMergeDistance) {
+    const double merge = 0.01;
+    const double gaps[] = {merge,
+                           std::nextafter(merge, 0.0),
+                           std::nextafter(merge, 1.0),
+                           merge * (1 - 1e-12),
+                           merge * (1 + 1e-12),
+                           merge / 3,
+                           2 * merge / 3,
+                           4 * merge / 3,
+                           5 * merge / 3,
+                           merge / 2,
+                           1.5 * merge,
+                           0.999 * merge,
+                           1.001 * merge,
+                           1e-9 * merge};
+    std::mt19937_64 random(17);
+    for (int trial = 0; trial < 20; ++trial) {
+        std::vector<double> values{-3.7 + 0.001 * trial};
+        std::uniform_int_distribution<std::size_t> pick(0, std::size(gaps) - 1);
+        while (values.size() < 3000) values.push_back(values.back() + gaps[pick(random)]);
+        const double span = values.back() - values.front();
+        // Enough copies for the buckets; in the first trials enough samples for a set of buckets per thread.
+        std::size_t copies = static_cast<std::size_t>(2 * span / (merge / 2) / static_cast<double>(values.size())) + 2;
+        if (trial < 3) copies = std::max(copies, (std::size_t(1) << 20) / values.size() + 1);
+        std::vector<double> samples;
+        for (std::size_t c = 0; c < copies; ++c) samples.insert(samples.end(), values.begin(), values.end());
+        std::shuffle(samples.begin(), samples.end(), random);
+        const Eigen::Map<const Eigen::VectorXd> x(samples.data(), static_cast<Eigen::Index>(samples.size()));
+        std::vector<double> sorted = samples;
+        std::sort(sorted.begin(), sorted.end());
+        const std::vector<double> expected = allan::detail::resolution::levels(sorted, merge);
+        for (int threads : {1, 3}) {
+            allan::ScopedThreads scoped(threads);
+            const std::vector<double> bucketed =
+                allan::detail::resolution::bucketed_levels(x, x.size(), sorted.front(), sorted.back(), merge);
+            ASSERT_FALSE(bucketed.empty());
+            EXPECT_EQ(bucketed, expected) << "trial " << trial << ", threads " << threads;
+        }
     }
 }
 

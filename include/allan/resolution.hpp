@@ -98,13 +98,15 @@ std::vector<double> bucketed_levels(const Eigen::DenseBase<Derived>& x, std::int
     // A product for the quotient: a bucket may then span a few ulps more than `width`, and the join of
     // neighbours works on the values themselves, so the levels are still exact.
     const double per_width = 1 / width;
+    const auto last = static_cast<std::int64_t>(buckets - 1);
     parallel_for(sets, [&](std::int64_t t) {
         std::vector<Extremes>& bucket = set[static_cast<std::size_t>(t)];
         bucket.resize(buckets);
         for (Eigen::Index i = n * t / sets, end = n * (t + 1) / sets; i < end; ++i) {
             const auto value = static_cast<double>(x.derived().coeff(i));
             if (!std::isfinite(value)) continue;
-            Extremes& e = bucket[std::min(buckets - 1, static_cast<std::size_t>((value - low) * per_width))];
+            // value >= low: the signed conversion is exact and, unlike the unsigned one, one instruction.
+            Extremes& e = bucket[static_cast<std::size_t>(std::min(last, static_cast<std::int64_t>((value - low) * per_width)))];
             e.smallest = std::min(e.smallest, value);
             e.largest = std::max(e.largest, value);
         }
@@ -134,15 +136,47 @@ struct Moments {
 template <class Derived>
 Moments moments(const Eigen::DenseBase<Derived>& x, Eigen::Index first, Eigen::Index end) {
     Moments r;
-    for (Eigen::Index i = first; i < end; ++i) {
+    Eigen::Index i = first;
+    for (; i < end && r.count == 0; ++i) {  // the shift: the first finite value
         const auto value = static_cast<double>(x.derived().coeff(i));
         if (!std::isfinite(value)) continue;
-        if (r.count++ == 0) r.shift = value;
+        r.count = 1;
+        r.shift = r.low = r.high = value;
+    }
+    if (r.count == 0) return r;
+    // The rest in four lanes without branches (a non-finite value adds nothing), so that the compiler keeps
+    // four independent sums in vector registers; lanes are added in a fixed order.
+    constexpr int lanes = 4;
+    double sum[lanes] = {}, squares[lanes] = {}, count[lanes] = {};
+    double low[lanes], high[lanes];
+    for (int j = 0; j < lanes; ++j) low[j] = high[j] = r.shift;
+    for (; i + lanes <= end; i += lanes)
+        for (int j = 0; j < lanes; ++j) {
+            const auto value = static_cast<double>(x.derived().coeff(i + j));
+            const bool finite = value - value == 0;  // false for ±∞ and NaN
+            const double d = finite ? value - r.shift : 0.0;
+            sum[j] += d;
+            squares[j] += d * d;
+            count[j] += finite ? 1.0 : 0.0;
+            low[j] = finite && value < low[j] ? value : low[j];
+            high[j] = finite && value > high[j] ? value : high[j];
+        }
+    for (; i < end; ++i) {
+        const auto value = static_cast<double>(x.derived().coeff(i));
+        if (!std::isfinite(value)) continue;
         const double d = value - r.shift;
-        r.sum += d;
-        r.squares += d * d;
-        r.low = std::min(r.low, value);
-        r.high = std::max(r.high, value);
+        sum[0] += d;
+        squares[0] += d * d;
+        count[0] += 1;
+        low[0] = std::min(low[0], value);
+        high[0] = std::max(high[0], value);
+    }
+    for (int j = 0; j < lanes; ++j) {
+        r.sum += sum[j];
+        r.squares += squares[j];
+        r.count += static_cast<std::int64_t>(count[j]);
+        r.low = std::min(r.low, low[j]);
+        r.high = std::max(r.high, high[j]);
     }
     return r;
 }

@@ -69,17 +69,22 @@ std::map<std::int64_t, int> alpha_per_m(const DevOptions& o, const std::vector<s
     return by_m;
 }
 
-Curve curve_at(const DevOptions& o, Statistic stat, const Eigen::VectorXd& data, const TauGrid& grid, DataKind kind,
+Curve curve_at(const DevOptions& o, Statistic stat, const Eigen::Ref<const Eigen::VectorXd>& data, const TauGrid& grid, DataKind kind,
                const IntervalOptions& intervals) {
     return statistic_curve(stat, data, o.tau0, grid, kind, intervals, gap_options(o.gaps, kind), bias_of(o));
 }
 
 // Per-τ α: one curve per distinct α (at most five), each point taken from the curve of its own α.
-Curve compute(const DevOptions& o, Eigen::VectorXd data, const TauGrid& grid, const std::map<std::int64_t, int>& alpha_of_m,
+Curve compute(const DevOptions& o, NamedSeries& series, const TauGrid& grid, const std::map<std::int64_t, int>& alpha_of_m,
               std::int64_t& filled) {
     const DataKind kind = o.kind == "phase" ? DataKind::phase : DataKind::rate;
     const Statistic stat = parse_statistic(o.stat);
-    filled = apply_fill(o.gaps, kind, data);
+    if (series.mapped && fills(o.gaps, kind)) {  // a filled series is a copy
+        series.values = series.mapped->values();
+        series.mapped.reset();
+    }
+    filled = apply_fill(o.gaps, kind, series.values);
+    const Eigen::Ref<const Eigen::VectorXd> data = series.samples();
     guard_all_taus(o.taus, stat, static_cast<std::int64_t>(data.size()),
                    [&](const TauGrid& sample) { curve_at(o, stat, data, sample, kind, IntervalOptions::at(o.ci)); });
     if (alpha_of_m.empty())
@@ -201,7 +206,8 @@ void run(const DevOptions& given) {
     check_taus(given.taus);
     if (given.stream) return run_stream(given);
     LoadedSeries loaded = load_series({given.input, given.columns.empty() ? std::vector<int>{given.column} : given.columns, given.tau0,
-                                       given.tau0_given, given.columns_given, given.kind_given, given.window, given.text_format},
+                                       given.tau0_given, given.columns_given, given.kind_given, given.window, given.text_format,
+                                       /*in_place=*/true},
                                       given.format);
     DevOptions o = given;
     o.tau0 = loaded.tau0;
@@ -214,10 +220,11 @@ void run(const DevOptions& given) {
     std::vector<Resolution> resolution;
     for (NamedSeries& s : loaded.series) {
         names.push_back(s.name);
-        resolution.push_back(detect_resolution(s.values));
+        resolution.push_back(detect_resolution(s.samples()));
         try {
             filled.push_back(0);
-            curves.push_back(compute(o, std::move(s.values), grid, alpha_of_m, filled.back()));  // the series' last use: no copy
+            curves.push_back(compute(o, s, grid, alpha_of_m, filled.back()));
+            s = NamedSeries{s.name, Eigen::VectorXd(), std::nullopt};  // the series' last use: let its memory go
         } catch (const invalid_argument& e) {
             throw invalid_argument(o.input + ", " + series_label(loaded, s.name) + ": " + e.what());
         }

@@ -30,8 +30,10 @@ GapOptions gap_options(const GapChoice& choice, DataKind kind) {
     return GapOptions::tolerant(choice.min_valid);
 }
 
+bool fills(const GapChoice& choice, DataKind kind) { return choice.fill == "linear" && kind == DataKind::phase; }
+
 std::int64_t apply_fill(const GapChoice& choice, DataKind kind, Eigen::VectorXd& values) {
-    if (choice.fill != "linear" || kind != DataKind::phase) return 0;
+    if (!fills(choice, kind)) return 0;
     return fill_linear(values);
 }
 

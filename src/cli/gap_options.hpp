@@ -27,6 +27,9 @@ void add_gap_options(CLI::App& cmd, GapChoice& choice, bool reads_phase = true);
 /// (0, 1], or --fill linear on rate data.
 GapOptions gap_options(const GapChoice& choice, DataKind kind);
 
+/// Whether apply_fill changes the samples: --fill linear on phase data.
+bool fills(const GapChoice& choice, DataKind kind);
+
 /// Fills the missing points of phase data when --fill linear asks for it; returns how many were filled.
 std::int64_t apply_fill(const GapChoice& choice, DataKind kind, Eigen::VectorXd& values);
 

@@ -166,6 +166,14 @@ LoadedSeries load_series(const SeriesRequest& r, const std::string& format_name)
     };
     if (format != io::SeriesFormat::text) {
         if (r.text_format.decimal_comma) throw invalid_argument("--decimal-comma is for a text series, not a ." + std::string(io::to_string(format)) + " file");
+        if (r.in_place && !r.window.given()) {
+            if (std::optional<std::vector<io::MappedColumn>> mapped = io::map_binary_columns(r.input, format, columns)) {
+                out.tau0 = r.tau0;
+                for (std::size_t j = 0; j < columns.size(); ++j)
+                    out.series.push_back({std::to_string(columns[j]), Eigen::VectorXd(), std::move((*mapped)[j])});
+                return out;
+            }
+        }
         io::BinarySeries data = io::read_binary_series(r.input, format, columns);
         take(data.values);
         return out;

@@ -3,6 +3,7 @@
 // solution file (about its mean position, at the epochs' own interval); the time window of it that the
 // command keeps (--skip, --duration), the notes on it (a convergence period), and each series' resolution.
 
+#include <allan/io/binary_series.hpp>
 #include <allan/io/gnss_errors.hpp>
 #include <allan/io/solution.hpp>
 #include <allan/io/text_series.hpp>
@@ -57,7 +58,14 @@ WindowReport solution_window(const io::TimeWindow& window, const io::SolutionFil
 
 struct NamedSeries {
     std::string name;  ///< the column number, or "E", "N", "U"
-    Eigen::VectorXd values;
+    Eigen::VectorXd values;  ///< empty when `mapped` holds the samples
+    std::optional<io::MappedColumn> mapped = std::nullopt;  ///< a binary column read in place (SeriesRequest::in_place)
+
+    /// The samples, wherever they are.
+    Eigen::Ref<const Eigen::VectorXd> samples() const {
+        if (mapped) return mapped->values();
+        return values;
+    }
 };
 
 /// One note per axis of a solution with a convergence period (io::detect_convergence): "the first 10 % of
@@ -82,6 +90,9 @@ struct SeriesRequest {
     bool tau0_given = false, columns_given = false, kind_given = false;
     WindowOptions window;
     io::TextFormat text_format;  ///< how a text series writes its numbers (--decimal-comma)
+    /// A binary file's float64 columns may be read in place (NamedSeries::mapped) rather than copied, when
+    /// no window is asked for; for a command that only reads the samples.
+    bool in_place = false;
 };
 
 /// Registers --format text|f64|f32|npy (the input series' format; default from the extension) on `cmd`.

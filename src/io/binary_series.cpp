@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <optional>
 
 #include <fcntl.h>
@@ -263,8 +264,7 @@ void release(const char* mapped, std::size_t begin, std::size_t end) {
     if (to > from) madvise(const_cast<char*>(mapped) + from, to - from, MADV_DONTNEED);
 }
 
-BinarySeries convert_columns(std::string_view bytes, const char* mapped, const Layout& l, const std::string& source,
-                             const std::vector<int>& columns) {
+void check_columns(const Layout& l, const std::string& source, const std::vector<int>& columns) {
     if (columns.empty()) throw invalid_argument("no column selected");
     for (int c : columns) {
         if (c < 1) throw invalid_argument("columns count from 1, got " + std::to_string(c));
@@ -273,6 +273,33 @@ BinarySeries convert_columns(std::string_view bytes, const char* mapped, const L
                              (l.cols == 1 ? " column" : " columns"));
     }
     if (l.rows == 0) fail(source, "no samples");
+}
+
+// Throws for the first value (in file order) of the tasks that `ok` marks bad; a task is chunk t % chunks
+// of column columns[t / chunks]. Returns when every task is good.
+void throw_first_bad(std::string_view bytes, const Layout& l, const std::string& source, const std::vector<int>& columns,
+                     const std::vector<char>& ok, std::int64_t chunks) {
+    BadValue bad;
+    for (std::size_t t = 0; t < ok.size(); ++t) {
+        if (ok[t]) continue;
+        const auto task = static_cast<std::int64_t>(t);
+        const std::int64_t j = task / chunks, first = (task % chunks) * kChunkRows, last = std::min(l.rows, first + kChunkRows);
+        const std::int64_t col = columns[static_cast<std::size_t>(j)] - 1;
+        const BadValue b = l.item == 8 ? first_bad<double>(bytes.data(), l, col, first, last) : first_bad<float>(bytes.data(), l, col, first, last);
+        if (b.byte < bad.byte) bad = b;  // the first in the file
+    }
+    if (bad.byte == std::numeric_limits<std::size_t>::max()) return;
+    const std::string where = "byte " + std::to_string(bad.byte) + " (sample " + std::to_string(bad.row + 1) +
+                              (l.cols > 1 ? ", column " + std::to_string(bad.col + 1) : "") + "): ";
+    if (std::isinf(bad.value)) fail(source, where + "infinite value (NaN marks a missing sample)");
+    char text[32];
+    std::snprintf(text, sizeof text, "%.17g", bad.value);
+    fail(source, where + "value " + text + " is too large: its square overflows a double (|value| must not exceed 1.34e154)");
+}
+
+BinarySeries convert_columns(std::string_view bytes, const char* mapped, const Layout& l, const std::string& source,
+                             const std::vector<int>& columns) {
+    check_columns(l, source, columns);
     BinarySeries out;
     out.columns = columns;
     out.rows = l.rows;
@@ -290,22 +317,7 @@ BinarySeries convert_columns(std::string_view bytes, const char* mapped, const L
                                                       : convert<float>(bytes.data(), l, col, first, last, to);
         if (single) release(mapped, l.byte_of(first, col), l.byte_of(last - 1, col) + static_cast<std::size_t>(l.item));
     });
-    BadValue bad;
-    for (std::int64_t t = 0; t < tasks; ++t) {
-        if (ok[static_cast<std::size_t>(t)]) continue;
-        const std::int64_t j = t / chunks, first = (t % chunks) * kChunkRows, last = std::min(l.rows, first + kChunkRows);
-        const std::int64_t col = columns[static_cast<std::size_t>(j)] - 1;
-        const BadValue b = l.item == 8 ? first_bad<double>(bytes.data(), l, col, first, last) : first_bad<float>(bytes.data(), l, col, first, last);
-        if (b.byte < bad.byte) bad = b;  // the first in the file
-    }
-    if (bad.byte != std::numeric_limits<std::size_t>::max()) {
-        const std::string where = "byte " + std::to_string(bad.byte) + " (sample " + std::to_string(bad.row + 1) +
-                                  (l.cols > 1 ? ", column " + std::to_string(bad.col + 1) : "") + "): ";
-        if (std::isinf(bad.value)) fail(source, where + "infinite value (NaN marks a missing sample)");
-        char text[32];
-        std::snprintf(text, sizeof text, "%.17g", bad.value);
-        fail(source, where + "value " + text + " is too large: its square overflows a double (|value| must not exceed 1.34e154)");
-    }
+    throw_first_bad(bytes, l, source, columns, ok, chunks);
     return out;
 }
 
@@ -331,7 +343,9 @@ void read_all(int fd, const std::string& source, std::string& bytes) {
 // A file mapped read-only and private, read front to back; a pipe is read into memory instead.
 class MappedFile {
 public:
-    explicit MappedFile(const std::string& path) {
+    /// `populate`: fault the whole mapping in at once (it is read in place, several times), rather than page
+    /// by page as it is read once front to back.
+    explicit MappedFile(const std::string& path, bool populate = false) {
         errno = 0;
         const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
         if (fd < 0) fail(path, std::string("cannot open: ") + std::strerror(errno));
@@ -348,10 +362,10 @@ public:
         }
         size_ = static_cast<std::size_t>(st.st_size);
         if (size_ == 0) return;
-        void* p = mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, fd, 0);
+        void* p = mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | (populate ? MAP_POPULATE : 0), fd, 0);
         if (p == MAP_FAILED) fail(path, std::string("cannot map: ") + std::strerror(errno));
         data_ = static_cast<const char*>(p);
-        madvise(p, size_, MADV_SEQUENTIAL);
+        if (!populate) madvise(p, size_, MADV_SEQUENTIAL);
     }
     ~MappedFile() {
         if (data_ != nullptr) munmap(const_cast<char*>(data_), size_);
@@ -409,6 +423,38 @@ BinarySeries read_binary_series(const std::string& path, SeriesFormat format, co
     }
     const MappedFile file(path);
     return parse(file.bytes(), file.mapped(), path, format, columns);
+}
+
+std::optional<std::vector<MappedColumn>> map_binary_columns(const std::string& path, SeriesFormat format, const std::vector<int>& columns) {
+    if (path == "-" || format == SeriesFormat::text || !kLittleEndian) return std::nullopt;
+    auto file = std::make_shared<const MappedFile>(path, true);
+    if (file->mapped() == nullptr) return std::nullopt;  // not a regular file, or empty: read_binary_series says why
+    const std::string_view bytes = file->bytes();
+    const Layout l = format == SeriesFormat::npy ? npy_layout(bytes, path) : raw_layout(bytes, path, format);
+    check_columns(l, path, columns);
+    // In place: float64 values, each column contiguous and aligned for double.
+    if (l.item != 8 || !(l.cols == 1 || l.fortran) || l.offset % alignof(double) != 0) return std::nullopt;
+    std::vector<MappedColumn> out;
+    for (int c : columns) {
+        MappedColumn m;
+        m.file_ = file;
+        m.data_ = reinterpret_cast<const double*>(bytes.data() + l.byte_of(0, c - 1));
+        m.rows_ = l.rows;
+        out.push_back(m);
+    }
+    // The checks of convert(), without the copy.
+    const std::int64_t chunks = (l.rows + kChunkRows - 1) / kChunkRows;
+    std::vector<char> ok(static_cast<std::size_t>(static_cast<std::int64_t>(columns.size()) * chunks), 1);
+    const double largest = largest_series_value();
+    allan::detail::parallel_for(static_cast<std::int64_t>(ok.size()), [&](std::int64_t t) {
+        const double* v = out[static_cast<std::size_t>(t / chunks)].data_;
+        const std::int64_t first = (t % chunks) * kChunkRows, last = std::min(l.rows, first + kChunkRows);
+        bool good = true;
+        for (std::int64_t i = first; i < last; ++i) good &= std::abs(v[i]) <= largest || v[i] != v[i];
+        ok[static_cast<std::size_t>(t)] = good;
+    });
+    throw_first_bad(bytes, l, path, columns, ok, chunks);
+    return out;
 }
 
 std::string npy_header(std::int64_t rows, SeriesFormat format, std::int64_t columns) {

@@ -13,6 +13,8 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -48,6 +50,29 @@ struct BinarySeries {
 /// size that does not fit, an infinite or too large value, no samples) and invalid_argument (a bad column
 /// list, format text).
 BinarySeries read_binary_series(const std::string& path, SeriesFormat format, const std::vector<int>& columns = {1});
+
+/// One float64 column of a mapped binary file, read in place: no copy of the samples. Copies share the
+/// mapping, which lasts while any of them does.
+class MappedColumn {
+public:
+    const double* data() const { return data_; }
+    std::int64_t rows() const { return rows_; }
+    Eigen::Map<const Eigen::VectorXd> values() const { return {data_, static_cast<Eigen::Index>(rows_)}; }
+
+private:
+    friend std::optional<std::vector<MappedColumn>> map_binary_columns(const std::string&, SeriesFormat, const std::vector<int>&);
+    std::shared_ptr<const void> file_;
+    const double* data_ = nullptr;
+    std::int64_t rows_ = 0;
+};
+
+/// The `columns` of a binary file in place, when they can be read so: a regular file of little-endian
+/// float64 whose columns are contiguous (a `.f64`, a 1-D or Fortran-order `.npy` of '<f8'), on a
+/// little-endian machine. Checks every value as read_binary_series does and throws the same errors; returns
+/// no value when the columns cannot be read in place (float32, a C-order 2-D array, standard input), and
+/// read_binary_series then copies them. Reading in place saves a copy of the data, and its fresh pages.
+std::optional<std::vector<MappedColumn>> map_binary_columns(const std::string& path, SeriesFormat format,
+                                                            const std::vector<int>& columns = {1});
 
 /// As read_binary_series, from bytes in memory; `source` names them in errors ("-": standard input).
 BinarySeries parse_binary_series(std::string_view bytes, const std::string& source, SeriesFormat format,
