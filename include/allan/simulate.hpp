@@ -221,17 +221,37 @@ private:
 
 namespace detail {
 
+/// Deviates for the add_* loops: count draws of `normal` in blocks (NormalGenerator::fill), each block
+/// handed to body(d, first, length) as d[0 … length), the draws first … first + length − 1 in stream order.
+/// Every block but the last has an even length, as the bodies that take the draws in pairs need.
+template <class Body>
+void draw_normals(NormalGenerator& normal, std::int64_t count, Body&& body) {
+    constexpr std::int64_t block = 2048;  // 16 KiB on the stack
+    double d[block];
+    for (std::int64_t first = 0; first < count; first += block) {
+        const std::int64_t length = std::min(block, count - first);
+        normal.fill(d, static_cast<std::size_t>(length));
+        body(static_cast<const double*>(d), first, length);
+    }
+}
+
 inline void add_white(Eigen::VectorXd& y, const WhiteNoise& t, double tau0, NormalGenerator& normal) {
     models::check(t, "simulate: ");
     const double s = t.sample_std(tau0);
-    for (Eigen::Index k = 0; k < y.size(); ++k) y(k) += s * normal();
+    draw_normals(normal, y.size(), [&](const double* d, std::int64_t first, std::int64_t length) {
+        double* out = y.data() + first;
+        for (std::int64_t j = 0; j < length; ++j) out[j] += s * d[j];
+    });
 }
 
 inline void add_random_walk(Eigen::VectorXd& y, const RandomWalk& t, double tau0, NormalGenerator& normal) {
     models::check(t, "simulate: ");
     const double s = t.increment_std(tau0);
     double walk = 0;
-    for (Eigen::Index k = 0; k < y.size(); ++k) y(k) += walk += s * normal();
+    draw_normals(normal, y.size(), [&](const double* d, std::int64_t first, std::int64_t length) {
+        double* out = y.data() + first;
+        for (std::int64_t j = 0; j < length; ++j) out[j] += walk += s * d[j];
+    });
 }
 
 inline void add_gauss_markov(Eigen::VectorXd& y, const GaussMarkov& t, double tau0, NormalGenerator& normal) {
@@ -239,10 +259,12 @@ inline void add_gauss_markov(Eigen::VectorXd& y, const GaussMarkov& t, double ta
     const double phi = std::exp(-tau0 / t.tc);
     const double drive = t.sigma * std::sqrt(-std::expm1(-2.0 * tau0 / t.tc));  // σ√(1 − φ²), exact for small τ0/Tc
     double x = t.sigma * normal();
-    for (Eigen::Index k = 0; k < y.size(); ++k) {
-        if (k > 0) x = phi * x + drive * normal();
-        y(k) += x;
-    }
+    if (y.size() == 0) return;
+    y(0) += x;
+    draw_normals(normal, y.size() - 1, [&](const double* d, std::int64_t first, std::int64_t length) {
+        double* out = y.data() + 1 + first;  // the draw for sample k >= 1 is draw k − 1 after the start
+        for (std::int64_t j = 0; j < length; ++j) out[j] += x = phi * x + drive * d[j];
+    });
 }
 
 /// The exact discrete state space of the gm2 (models.hpp's gm2_step: Φ = e^{F·τ0}, Qd exact), driven by
@@ -253,15 +275,19 @@ inline void add_gm2(Eigen::VectorXd& y, const SecondOrderGaussMarkov& t, double 
     const double l11 = std::sqrt(std::max(s.qd11, 0.0)), l21 = l11 > 0 ? s.qd12 / l11 : 0.0;
     const double l22 = std::sqrt(std::max(s.qd22 - l21 * l21, 0.0));
     double x = t.sigma * normal(), v = t.w0 * t.sigma * normal();
-    for (Eigen::Index k = 0; k < y.size(); ++k) {
-        if (k > 0) {
-            const double n1 = normal(), n2 = normal();
+    if (y.size() == 0) return;
+    y(0) += x;
+    // Sample k >= 1 takes the pair (n1, n2) = draws 2(k − 1), 2(k − 1) + 1 after the start (blocks are even).
+    draw_normals(normal, 2 * (y.size() - 1), [&](const double* d, std::int64_t first, std::int64_t length) {
+        double* out = y.data() + 1 + first / 2;
+        for (std::int64_t j = 0; j < length / 2; ++j) {
+            const double n1 = d[2 * j], n2 = d[2 * j + 1];
             const double next_x = s.phi[0][0] * x + s.phi[0][1] * v + l11 * n1;
             v = s.phi[1][0] * x + s.phi[1][1] * v + l21 * n1 + l22 * n2;
             x = next_x;
+            out[j] += x;
         }
-        y(k) += x;
-    }
+    });
 }
 
 inline void add_flicker(Eigen::VectorXd& y, const FlickerNoise& t, NormalGenerator& normal, SimulationCache& cache) {
@@ -275,10 +301,15 @@ inline void add_flicker(Eigen::VectorXd& y, const FlickerNoise& t, NormalGenerat
     spectrum.resize(static_cast<std::size_t>(L / 2 + 1));
     spectrum[0] = 0.0;
     const double s = t.B / std::sqrt(2.0 * static_cast<double>(L));
-    for (std::size_t k = 1; k < static_cast<std::size_t>(L / 2); ++k) {
-        const double a = s * normal(), b = s * normal();
-        spectrum[k] = {h[k].real() * a - h[k].imag() * b, h[k].real() * b + h[k].imag() * a};
-    }
+    // Bins 1 … L/2 − 1 take the pairs (a, b) in order, then the Nyquist bin one draw (blocks are even).
+    draw_normals(normal, 2 * (L / 2 - 1), [&](const double* d, std::int64_t first, std::int64_t length) {
+        std::complex<double>* bin = spectrum.data() + 1 + first / 2;
+        const std::complex<double>* hk = h.data() + 1 + first / 2;
+        for (std::int64_t j = 0; j < length / 2; ++j) {
+            const double a = s * d[2 * j], b = s * d[2 * j + 1];
+            bin[j] = {hk[j].real() * a - hk[j].imag() * b, hk[j].real() * b + hk[j].imag() * a};
+        }
+    });
     const std::size_t nyquist = static_cast<std::size_t>(L / 2);
     spectrum[nyquist] = h[nyquist] * (t.B / std::sqrt(static_cast<double>(L)) * normal());
     plan->series.resize(static_cast<std::size_t>(L));
@@ -290,11 +321,14 @@ inline void add_flicker(Eigen::VectorXd& y, const FlickerNoise& t, NormalGenerat
 inline void add_quantization(Eigen::VectorXd& y, const Quantization& t, double tau0, NormalGenerator& normal) {
     models::check(t, "simulate: ");
     double previous = t.Q * normal();
-    for (Eigen::Index k = 0; k < y.size(); ++k) {
-        const double next = t.Q * normal();
-        y(k) += (next - previous) / tau0;
-        previous = next;
-    }
+    draw_normals(normal, y.size(), [&](const double* d, std::int64_t first, std::int64_t length) {
+        double* out = y.data() + first;
+        for (std::int64_t j = 0; j < length; ++j) {
+            const double next = t.Q * d[j];
+            out[j] += (next - previous) / tau0;
+            previous = next;
+        }
+    });
 }
 
 inline void add_ramp(Eigen::VectorXd& y, const RateRamp& t, double tau0) {
