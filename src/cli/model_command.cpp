@@ -6,6 +6,7 @@
 
 #include <allan/error.hpp>
 #include <allan/io/binary_series.hpp>
+#include <allan/io/g17_text.hpp>
 #include <allan/model_spec.hpp>
 #include <allan/models.hpp>
 #include <allan/parallel.hpp>
@@ -116,14 +117,14 @@ void check_count(const Model& model, std::int64_t count) {
 }
 
 // Values [first, last) of y as text, one per line with 17 significant digits (DESIGN's contract; every
-// double reads back exactly): std::to_chars with precision 17 is printf's %.17g (C++17
-// [charconv.to.chars]), without its locale and format parsing.
+// double reads back exactly): printf's %.17g, the bytes of std::to_chars with precision 17, from
+// format_g17 (g17_text.hpp), which is several times faster.
 void append_text(std::string& out, const Eigen::VectorXd& y, Eigen::Index first, Eigen::Index last) {
-    constexpr std::size_t widest = 26;  // "-1.2345678901234567e-308\n"
+    constexpr std::size_t widest = io::g17_max_chars + 1;  // "-1.2345678901234567e-308\n"
     out.resize(static_cast<std::size_t>(last - first) * widest);
     char* p = out.data();
     for (Eigen::Index k = first; k < last; ++k) {
-        p = std::to_chars(p, p + widest, y(k), std::chars_format::general, 17).ptr;
+        p = io::format_g17(p, y(k));
         *p++ = '\n';
     }
     out.resize(static_cast<std::size_t>(p - out.data()));
