@@ -193,8 +193,25 @@ public:
         return *t;  // the map never erases: the reference lives as long as the cache
     }
 
-    /// For simulate(): an FFT plan of length L for one series; hand it back with give_back().
-    std::unique_ptr<detail::FlickerFft> take_fft(std::int64_t L) {
+    /// An FFT plan lent to one series; it goes back to the cache's idle plans when the lease ends.
+    class FftLease {
+    public:
+        FftLease(SimulationCache& cache, std::unique_ptr<detail::FlickerFft> fft) : cache_(cache), fft_(std::move(fft)) {}
+        FftLease(const FftLease&) = delete;
+        FftLease& operator=(const FftLease&) = delete;
+        ~FftLease() {
+            const std::lock_guard<std::mutex> lock(cache_.mutex_);
+            cache_.idle_.push_back(std::move(fft_));
+        }
+        detail::FlickerFft* operator->() const { return fft_.get(); }
+
+    private:
+        SimulationCache& cache_;
+        std::unique_ptr<detail::FlickerFft> fft_;
+    };
+
+    /// For simulate(): an FFT plan of length L for one series, an idle one when there is one.
+    FftLease lend_fft(std::int64_t L) {
         const detail::FlickerTables& tables = flicker_tables(L);
         {
             const std::lock_guard<std::mutex> lock(mutex_);
@@ -202,15 +219,10 @@ public:
                 if ((*it)->length() == L) {
                     std::unique_ptr<detail::FlickerFft> fft = std::move(*it);
                     idle_.erase(it);
-                    return fft;
+                    return FftLease(*this, std::move(fft));
                 }
         }
-        return std::make_unique<detail::FlickerFft>(tables.fft);
-    }
-
-    void give_back(std::unique_ptr<detail::FlickerFft> fft) {
-        const std::lock_guard<std::mutex> lock(mutex_);
-        idle_.push_back(std::move(fft));
+        return FftLease(*this, std::make_unique<detail::FlickerFft>(tables.fft));
     }
 
 private:
@@ -294,7 +306,7 @@ inline void add_flicker(Eigen::VectorXd& y, const FlickerNoise& t, NormalGenerat
     models::check(t, "simulate: ");
     const std::int64_t n = y.size(), L = fft_size(n);  // n <= max_flicker_count: simulate() checked it
     const std::vector<std::complex<double>>& h = cache.flicker_tables(L).transfer;
-    std::unique_ptr<FlickerFft> plan = cache.take_fft(L);
+    const SimulationCache::FftLease plan = cache.lend_fft(L);
     // Spectrum of white noise of variance B² (E|W_k|² = L·B²) times the transfer function, with the
     // inverse FFT's 1/L folded in: W_k/L = B/√(2L)·(a + ib), and at the Nyquist bin B/√L·a (real).
     std::vector<std::complex<double>>& spectrum = plan->spectrum;
@@ -315,7 +327,6 @@ inline void add_flicker(Eigen::VectorXd& y, const FlickerNoise& t, NormalGenerat
     plan->series.resize(static_cast<std::size_t>(L));
     plan->inverse(spectrum.data(), plan->series.data());
     for (std::int64_t k = 0; k < n; ++k) y(k) += plan->series[static_cast<std::size_t>(k)];
-    cache.give_back(std::move(plan));
 }
 
 inline void add_quantization(Eigen::VectorXd& y, const Quantization& t, double tau0, NormalGenerator& normal) {
