@@ -2,6 +2,7 @@
 // threads, against the portable one-thread curves (1e-12 relative), against the statistics evaluated from
 // their definitions (support/brute_force.hpp), and bitwise across thread counts on one path.
 
+#include <allan/detail/phase_series.hpp>
 #include <allan/hadamard.hpp>
 #include <allan/parallel.hpp>
 #include <allan/simd.hpp>
@@ -233,6 +234,33 @@ TEST(SimdPhaseData, EveryPathAgreesWithTheDefinitionOnPhaseData) {
                 EXPECT_EQ(p.n, expected.n);
                 EXPECT_REL_NEAR(p.avar, expected.var, 1e-9) << allan::to_string(path) << " m = " << p.m;
             }
+        }
+    }
+}
+
+// The mean pass's block totals (phase_series.hpp) are the same on every path, bit for bit, and equal the
+// exact sum to a double-double's precision (a long double sum of the same values as the reference).
+TEST(SimdBlockTotals, EveryPathGivesTheSameBitsAndTheExactSum) {
+    const Eigen::VectorXd y = series(true);
+    for (std::int64_t count : {std::int64_t(1), std::int64_t(7), std::int64_t(8), std::int64_t(1003), std::int64_t(65536)}) {
+        for (std::int64_t first : {std::int64_t(0), std::int64_t(995), std::int64_t(499990)}) {
+            long double exact = 0;
+            std::int64_t valid = 0;
+            for (std::int64_t k = first; k < first + count; ++k)
+                if (!std::isnan(y(k))) exact += static_cast<long double>(y(k)), ++valid;
+            std::vector<allan::detail::BlockTotal<double>> totals;
+            for (SimdPath path : allan::available_simd_paths()) {
+                allan::ScopedSimdPath scoped(path);
+                totals.push_back(allan::detail::block_total<double>(y, first, count));
+            }
+            for (const auto& t : totals) {
+                EXPECT_TRUE(same_bits(t.hi, totals[0].hi) && same_bits(t.lo, totals[0].lo)) << first << " + " << count;
+                EXPECT_EQ(t.valid, totals[0].valid);
+            }
+            EXPECT_EQ(totals[0].valid, valid);
+            const long double got = static_cast<long double>(totals[0].hi) + static_cast<long double>(totals[0].lo);
+            EXPECT_LE(std::abs(static_cast<double>(got - exact)), 1e-15 * std::abs(static_cast<double>(exact)) + 1e-300)
+                << first << " + " << count;
         }
     }
 }

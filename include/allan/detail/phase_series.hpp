@@ -121,12 +121,32 @@ BlockTotal<Acc> block_total(const Eigen::DenseBase<Derived>& data, std::int64_t 
         }
     }
 #endif
-    for (std::int64_t k = first; k < first + count; ++k) {
+    // The AVX2 kernel's algorithm (simd::valid_sum_avx2) lane for lane: eight running TwoSums (Knuth, TAOCP
+    // vol. 2, §4.2.2), NaN adding +0, the lanes then added in the same order; so both paths give the same
+    // bits, and the lanes' independent chains run at the adder's throughput, not its latency.
+    constexpr int lanes = 8;
+    Acc s[lanes] = {}, c[lanes] = {};
+    std::int64_t valid = 0, k = first;
+    const std::int64_t end = first + count;
+    for (; k + lanes <= end; k += lanes)
+        for (int j = 0; j < lanes; ++j) {
+            const Acc y = static_cast<Acc>(data(k + j));
+            const bool ok = y == y;
+            const Acc v = ok ? y : Acc(0);
+            const Acc sum = s[j] + v, bv = sum - s[j];
+            c[j] += (s[j] - (sum - bv)) + (v - bv);
+            s[j] = sum;
+            valid += ok ? 1 : 0;
+        }
+    for (int j = 0; j < lanes; ++j) neumaier_add(t.hi, t.lo, s[j]);
+    for (int j = 0; j < lanes; ++j) neumaier_add(t.hi, t.lo, c[j]);
+    for (; k < end; ++k) {
         const Acc v = static_cast<Acc>(data(k));
         if (std::isnan(v)) continue;
         neumaier_add(t.hi, t.lo, v);
-        ++t.valid;
+        ++valid;
     }
+    t.valid = valid;
     return t;
 }
 
