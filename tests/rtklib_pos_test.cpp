@@ -5,12 +5,15 @@
 
 #include <allan/error.hpp>
 #include <allan/io/rtklib_pos.hpp>
+#include <allan/parallel.hpp>
 
 #include "support/reference.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdint>
 #include <fstream>
 #include <map>
@@ -580,6 +583,62 @@ TEST(RtklibPos, HeaderErrors) {
     EXPECT_EQ(parse_rtklib_pos(comma + "2024/08/22 11:00:05.000,36.0,140.0,113.2,6,14,1,1,1,0,0,0,0,0\n", "t.pos")
                   .epochs.size(),
               1u);
+}
+
+
+// A file of several MiB is parsed in chunks on the library's threads (rtklib_pos.cpp): every row as the
+// independent reading gives it, with its line number, for 1 and 2 threads; a bad file's error is the first
+// one in file order, wherever the chunks fall.
+std::string large_llh_file(int rows) {
+    std::string text = "% program   : RTKLIB ver.2.4.3\n% ref pos   : 36.0687 140.1283 112.6\n" + kLlhTitle;
+    char row[256];
+    for (int i = 0; i < rows; ++i) {
+        std::snprintf(row, sizeof row, "2024/08/%02d %02d:%02d:%02d.000   %.9f  %.9f  %9.4f   %d  %2d", 1 + i / 86400,
+                      i / 3600 % 24, i / 60 % 60, i % 60, 36.0 + 1e-9 * (i % 977), 140.0 + 1e-9 * (i % 1013), 110.0 + 1e-4 * (i % 499),
+                      1 + i % 6, 5 + i % 20);
+        text += row;
+        text += kTail.substr(10);  // the sd, age and ratio columns
+        if (i % 9973 == 5000) text += "% a comment inside the data\n";
+        if (i % 7919 == 100) text += "\n";
+    }
+    return text;
+}
+
+TEST(RtklibPos, LargeFileInChunksEqualsTheRawReading) {
+    const std::string text = large_llh_file(60000);
+    ASSERT_GT(text.size(), std::size_t{6} << 20);
+    const SolutionFile two = [&] {
+        const allan::ScopedThreads threads(2);
+        return parse_rtklib_pos(text, "big.pos");
+    }();
+    expect_same_as_raw(two, text);
+    const allan::ScopedThreads one(1);
+    expect_same_epochs(parse_rtklib_pos(text, "big.pos"), two);
+    ASSERT_TRUE(two.reference_geodetic);
+    EXPECT_EQ((*two.reference_geodetic)[0], 36.0687);
+}
+
+TEST(RtklibPos, LargeFileReportsItsFirstError) {
+    const std::string good = large_llh_file(60000);
+    const allan::ScopedThreads threads(2);
+    const auto line_at = [](const std::string& text, std::size_t at) {
+        return 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n');
+    };
+    // A garbled height late in the file and a bad Q further on: the height's error, at its line and column.
+    std::string text = good;
+    const std::size_t late = text.find("2024/08/01 15:00:00.000");
+    const std::size_t later = text.find("2024/08/01 16:00:00.000");
+    ASSERT_NE(late, std::string::npos);
+    ASSERT_NE(later, std::string::npos);
+    text[later + 67] = '9';  // Q 9: out of range
+    text[late + 58] = 'x';   // the height 11x.xxxx
+    expect_error(text, line_at(text, late), 57, "garbled height");
+    // A ref pos that differs, late in the file: its line; after a bad row, the row's error still comes first.
+    std::string ref = good;
+    ref.insert(later, "% ref pos   : 36.0 140.0 1\n");
+    expect_error(ref, line_at(ref, later), 15, "ref pos differs from that of line 2");
+    ref[late + 58] = 'x';
+    expect_error(ref, line_at(ref, late), 57, "garbled height");
 }
 
 }  // namespace

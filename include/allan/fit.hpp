@@ -830,6 +830,40 @@ inline FitResult fit_structure(Model candidate, const std::vector<Point>& points
     return r;
 }
 
+/// One candidate structure of fit_auto()'s passes: whether it was tried, its fit and criterion, or its failure.
+struct TriedStructure {
+    bool fitted = false;
+    FitResult result;
+    double criterion = std::numeric_limits<double>::infinity();
+    std::vector<std::string> notes;
+    std::exception_ptr failure;
+};
+
+/// try_one(k, slot) for candidates k = 0 … count−1, a wave of threads() at a time (parallel.hpp), each into
+/// its own slot; then judge(k, slot) in order for the tried ones until it returns true, a failure rethrown
+/// in its place: what a serial loop that stops at the first accepted candidate does, for any thread count.
+template <class Try, class Judge>
+void first_accepted(std::size_t count, Try&& try_one, Judge&& judge) {
+    const std::size_t wave = inside_parallel_task() ? 1 : std::max<std::size_t>(1, allan::threads());
+    for (std::size_t start = 0; start < count; start += wave) {
+        std::vector<TriedStructure> tried(std::min(wave, count - start));
+        parallel_for(static_cast<std::int64_t>(tried.size()), [&](std::int64_t j) {
+            TriedStructure& t = tried[static_cast<std::size_t>(j)];
+            try {
+                try_one(start + static_cast<std::size_t>(j), t);
+            } catch (...) {
+                t.fitted = true;
+                t.failure = std::current_exception();
+            }
+        });
+        for (std::size_t j = 0; j < tried.size(); ++j) {
+            if (!tried[j].fitted) continue;
+            if (tried[j].failure) std::rethrow_exception(tried[j].failure);
+            if (judge(start + j, tried[j])) return;
+        }
+    }
+}
+
 }  // namespace detail::fitting
 
 /// Chooses the structure as well (`allan fit --model auto`): forward selection from the best single term,
@@ -903,53 +937,67 @@ inline FitResult fit_auto(const Curve& curve, const FitOptions& options = {}, in
         notes.insert(notes.end(), best_notes.begin(), best_notes.end());
     }
     // Backward pass: a term taken early, while the model was poor, may be dead weight once the others are in.
+    // The structures of a pass are fitted a wave at a time (parallel.hpp) and judged in order; the first
+    // accepted ends the pass as in a serial loop, so the choice is the same for any thread count.
     for (bool removed = true; removed && current.terms.size() > 1;) {
         removed = false;
-        for (std::size_t i = 0; i < current.terms.size(); ++i) {
-            Model candidate = current;
-            candidate.terms.erase(candidate.terms.begin() + static_cast<std::ptrdiff_t>(i));
-            std::vector<std::string> candidate_notes;
-            FitResult r = df::fit_structure(candidate, points, options.tau0, range, options.min_edf, candidate_notes);
-            // A negligible term leaves the others where they are: the refit can wander to a worse optimum.
-            const double kept_error = df::model_error(candidate, points, options.tau0);
-            if (const double kept = df::cost_at(candidate, df::with_model_error(points, kept_error), options.tau0); kept < r.cost)
-                r.cost = kept, r.model = candidate, r.model_error = kept_error;
-            const double c = criterion_of(r);
-            selection.push_back(to_string(r.model) + "  criterion " + std::to_string(c) + " (without a term)");
-            if (c <= current_criterion) {
+        df::first_accepted(
+            current.terms.size(),
+            [&](std::size_t i, df::TriedStructure& t) {
+                Model candidate = current;
+                candidate.terms.erase(candidate.terms.begin() + static_cast<std::ptrdiff_t>(i));
+                t.fitted = true;
+                t.result = df::fit_structure(candidate, points, options.tau0, range, options.min_edf, t.notes);
+                // A negligible term leaves the others where they are: the refit can wander to a worse optimum.
+                const double kept_error = df::model_error(candidate, points, options.tau0);
+                if (const double kept = df::cost_at(candidate, df::with_model_error(points, kept_error), options.tau0); kept < t.result.cost)
+                    t.result.cost = kept, t.result.model = candidate, t.result.model_error = kept_error;
+                t.criterion = criterion_of(t.result);
+            },
+            [&](std::size_t i, df::TriedStructure& t) {
+                selection.push_back(to_string(t.result.model) + "  criterion " + std::to_string(t.criterion) + " (without a term)");
+                if (!(t.criterion <= current_criterion)) return false;
                 notes.push_back(to_string(current.terms[i]) + ": dropped (its removal does not raise the criterion)");
-                current = r.model;
-                current_criterion = c;
+                current = t.result.model;
+                current_criterion = t.criterion;
                 removed = true;
-                break;
-            }
-        }
+                return true;
+            });
     }
     // Exchange pass: forward selection is greedy, and a term taken early (a flicker floor where a GM and a
     // random walk belong) can block a better structure of the same size. Each term is tried replaced by each
     // other candidate; a lower criterion is kept, and the pass repeats (a few rounds at most).
+    const std::size_t type_count = std::size(types);
     for (int round = 0; round < 3; ++round) {
         bool exchanged = false;
-        for (std::size_t i = 0; i < current.terms.size() && !exchanged; ++i)
-            for (const char* type : types) {
+        df::first_accepted(
+            current.terms.size() * type_count,
+            [&](std::size_t k, df::TriedStructure& t) {  // term k / type_count exchanged for types[k % type_count]
+                const std::size_t i = k / type_count;
+                const char* type = types[k % type_count];
                 Model candidate = current;
                 candidate.terms.erase(candidate.terms.begin() + static_cast<std::ptrdiff_t>(i));
-                if (type == term_name(current.terms[i]) || !may_add(candidate, type)) continue;
+                if (type == term_name(current.terms[i]) || !may_add(candidate, type)) return;
+                t.fitted = true;  // from here a failure is judged in its place, as the serial loop would throw it
                 candidate.terms.push_back(df::starting_term(type, candidate, points, options.tau0));
-                if (points.size() <= df::parameter_count(candidate)) continue;
-                std::vector<std::string> candidate_notes;
-                const FitResult r = df::fit_structure(candidate, points, options.tau0, range, options.min_edf, candidate_notes);
-                const double c = criterion_of(r);
-                selection.push_back(to_string(r.model) + "  criterion " + std::to_string(c) + " (a term exchanged)");
-                if (c < current_criterion) {
-                    notes.push_back(to_string(current.terms[i]) + ": exchanged for " + type + " (a lower criterion)");
-                    notes.insert(notes.end(), candidate_notes.begin(), candidate_notes.end());
-                    current = r.model;
-                    current_criterion = c;
-                    exchanged = true;
-                    break;
+                if (points.size() <= df::parameter_count(candidate)) {
+                    t.fitted = false;
+                    return;
                 }
-            }
+                t.result = df::fit_structure(candidate, points, options.tau0, range, options.min_edf, t.notes);
+                t.criterion = criterion_of(t.result);
+            },
+            [&](std::size_t k, df::TriedStructure& t) {
+                const std::size_t i = k / type_count;
+                selection.push_back(to_string(t.result.model) + "  criterion " + std::to_string(t.criterion) + " (a term exchanged)");
+                if (!(t.criterion < current_criterion)) return false;
+                notes.push_back(to_string(current.terms[i]) + ": exchanged for " + types[k % type_count] + " (a lower criterion)");
+                notes.insert(notes.end(), t.notes.begin(), t.notes.end());
+                current = t.result.model;
+                current_criterion = t.criterion;
+                exchanged = true;
+                return true;
+            });
         if (!exchanged) break;
     }
     FitResult result = fit(curve, current, options);

@@ -3,6 +3,7 @@
 
 #include <allan/error.hpp>
 #include <allan/io/rtklib_pos.hpp>
+#include <allan/parallel.hpp>
 
 #include "file_text.hpp"
 #include "line_fields.hpp"
@@ -14,8 +15,10 @@
 #include <cmath>
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <system_error>
+#include <utility>
 #include <vector>
 
 namespace allan::io {
@@ -334,93 +337,77 @@ void header_line(std::string_view line, Header& h, SolutionFile& out, const std:
     h.ref_line = line_no;
 }
 
-}  // namespace
-
-SolutionFile parse_rtklib_pos(const std::string& text, const std::string& source, RtklibFormat format) {
-    detail::require_text(text, source);
-    SolutionFile out;
-    out.path = source;
-    Header h;
-    std::vector<Token> tok;
-    detail::TextLines lines(text);
-    std::string_view line;
-    while (lines.next(line)) {
-        const std::int64_t line_no = lines.number();
-        if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-        std::size_t first = 0;
-        while (first < line.size() && is_blank(line[first])) ++first;
-        if (first == line.size()) continue;
-        if (line[first] == '%') {
-            header_line(line, h, out, source, line_no);
-            check_named_format(format, line, source, line_no);
-            continue;
-        }
-
-        // A data row: its layout.
-        if (format == RtklibFormat::detect && !h.have_title) {
-            if (line.substr(first, 9) == "+SITE/INF")
-                fail(source, line_no, first + 1, "a GSI F-format coordinate file (+SITE/INF), not an RTKLIB solution");
-            fail(source, line_no, 0,
-                 "data row before any column-title line naming an RTKLIB position format (x-ecef(m), latitude(deg), "
-                 "latitude(d'\"), e-baseline(m)); give the format explicitly");
-        }
-        const char sep = h.sep;
-        split_row(line, sep, tok, source, line_no);
-        std::size_t end = line.size();
-        while (end > 0 && is_blank(line[end - 1])) --end;
-        const std::size_t end_column = end + 1;
-        if (tok.size() < 2) fail(source, line_no, end_column, "truncated row: no complete time");
-        const std::size_t n = tok.size() - 2;
-
-        Layout layout = h.layout;
-        if (format == RtklibFormat::xyz) layout = Layout::xyz;
-        if (format == RtklibFormat::enu) layout = Layout::enu;
-        if (format == RtklibFormat::llh && !(h.have_title && (h.layout == Layout::llh_deg || h.layout == Layout::llh_dms)))
-            layout = (n == 17 || n == 26) ? Layout::llh_dms : Layout::llh_deg;
-        const std::size_t base = layout == Layout::llh_dms ? 17 : 13;
-        if (n < base)
-            fail(source, line_no, end_column,
-                 "truncated row: " + std::to_string(n) + " fields after the time, " + std::to_string(base) + " expected");
-        if (n > base && n < base + 9)
-            fail(source, line_no, end_column,
-                 "truncated velocity columns: " + std::to_string(n - base) + " of 9 after the ratio");
-        if (n > base + 9)
-            fail(source, line_no, tok[2 + base + 9].column,
-                 "unexpected field: more than the " + std::to_string(base + 9) + " fields RTKLIB writes after the time");
-
-        SolutionEpoch e;
-        e.line = line_no;
-        const bool calendar = tok[0].text.find('/') != std::string_view::npos;
-        e.time = calendar ? calendar_time(tok[0], tok[1], source, line_no) : week_time(tok[0], tok[1], source, line_no);
-        const Token* f = tok.data() + 2;
-        std::size_t k = 0;
-        if (layout == Layout::llh_dms) {
-            e.a = dms_angle(f[0], f[1], f[2], 90.0, source, line_no, "latitude");
-            e.b = dms_angle(f[3], f[4], f[5], 360.0, source, line_no, "longitude");
-            check_longitude(e.b, f[3], source, line_no);
-            e.c = to_double(f[6], source, line_no, "height");
-            k = 7;
-        } else {
-            const bool llh = layout == Layout::llh_deg;
-            e.a = to_double(f[0], source, line_no, llh ? "latitude" : layout == Layout::xyz ? "x" : "east");
-            e.b = to_double(f[1], source, line_no, llh ? "longitude" : layout == Layout::xyz ? "y" : "north");
-            e.c = to_double(f[2], source, line_no, llh ? "height" : layout == Layout::xyz ? "z" : "up");
-            if (llh) {
-                check_latitude(e.a, f[0], source, line_no);
-                check_longitude(e.b, f[1], source, line_no);
-            }
-            k = 3;
-        }
-        e.quality = to_int(f[k], 0, 7, source, line_no, "Q");
-        e.satellites = to_int(f[k + 1], 0, 255, source, line_no, "ns");
-        k += 2;
-        for (std::size_t j = 0; j < 6; ++j) e.sd[j] = to_double(f[k + j], source, line_no, "sd");
-        k += 6;
-        to_double(f[k], source, line_no, "age");
-        to_double(f[k + 1], source, line_no, "ratio");
-        for (std::size_t j = k + 2; j < n; ++j) to_double(f[j], source, line_no, "velocity");
-        out.epochs.push_back(e);
+// One data row (`first`: its first non-blank column, 0-based) under the header read so far.
+SolutionEpoch data_row(std::string_view line, std::size_t first, const Header& h, RtklibFormat format, std::vector<Token>& tok,
+                       const std::string& source, std::int64_t line_no) {
+    // A data row: its layout.
+    if (format == RtklibFormat::detect && !h.have_title) {
+        if (line.substr(first, 9) == "+SITE/INF")
+            fail(source, line_no, first + 1, "a GSI F-format coordinate file (+SITE/INF), not an RTKLIB solution");
+        fail(source, line_no, 0,
+             "data row before any column-title line naming an RTKLIB position format (x-ecef(m), latitude(deg), "
+             "latitude(d'\"), e-baseline(m)); give the format explicitly");
     }
+    const char sep = h.sep;
+    split_row(line, sep, tok, source, line_no);
+    std::size_t end = line.size();
+    while (end > 0 && is_blank(line[end - 1])) --end;
+    const std::size_t end_column = end + 1;
+    if (tok.size() < 2) fail(source, line_no, end_column, "truncated row: no complete time");
+    const std::size_t n = tok.size() - 2;
+
+    Layout layout = h.layout;
+    if (format == RtklibFormat::xyz) layout = Layout::xyz;
+    if (format == RtklibFormat::enu) layout = Layout::enu;
+    if (format == RtklibFormat::llh && !(h.have_title && (h.layout == Layout::llh_deg || h.layout == Layout::llh_dms)))
+        layout = (n == 17 || n == 26) ? Layout::llh_dms : Layout::llh_deg;
+    const std::size_t base = layout == Layout::llh_dms ? 17 : 13;
+    if (n < base)
+        fail(source, line_no, end_column,
+             "truncated row: " + std::to_string(n) + " fields after the time, " + std::to_string(base) + " expected");
+    if (n > base && n < base + 9)
+        fail(source, line_no, end_column,
+             "truncated velocity columns: " + std::to_string(n - base) + " of 9 after the ratio");
+    if (n > base + 9)
+        fail(source, line_no, tok[2 + base + 9].column,
+             "unexpected field: more than the " + std::to_string(base + 9) + " fields RTKLIB writes after the time");
+
+    SolutionEpoch e;
+    e.line = line_no;
+    const bool calendar = tok[0].text.find('/') != std::string_view::npos;
+    e.time = calendar ? calendar_time(tok[0], tok[1], source, line_no) : week_time(tok[0], tok[1], source, line_no);
+    const Token* f = tok.data() + 2;
+    std::size_t k = 0;
+    if (layout == Layout::llh_dms) {
+        e.a = dms_angle(f[0], f[1], f[2], 90.0, source, line_no, "latitude");
+        e.b = dms_angle(f[3], f[4], f[5], 360.0, source, line_no, "longitude");
+        check_longitude(e.b, f[3], source, line_no);
+        e.c = to_double(f[6], source, line_no, "height");
+        k = 7;
+    } else {
+        const bool llh = layout == Layout::llh_deg;
+        e.a = to_double(f[0], source, line_no, llh ? "latitude" : layout == Layout::xyz ? "x" : "east");
+        e.b = to_double(f[1], source, line_no, llh ? "longitude" : layout == Layout::xyz ? "y" : "north");
+        e.c = to_double(f[2], source, line_no, llh ? "height" : layout == Layout::xyz ? "z" : "up");
+        if (llh) {
+            check_latitude(e.a, f[0], source, line_no);
+            check_longitude(e.b, f[1], source, line_no);
+        }
+        k = 3;
+    }
+    e.quality = to_int(f[k], 0, 7, source, line_no, "Q");
+    e.satellites = to_int(f[k + 1], 0, 255, source, line_no, "ns");
+    k += 2;
+    for (std::size_t j = 0; j < 6; ++j) e.sd[j] = to_double(f[k + j], source, line_no, "sd");
+    k += 6;
+    to_double(f[k], source, line_no, "age");
+    to_double(f[k + 1], source, line_no, "ratio");
+    for (std::size_t j = k + 2; j < n; ++j) to_double(f[j], source, line_no, "velocity");
+    return e;
+}
+
+// The format and time system of a parsed file, once its epochs are in.
+void finish(SolutionFile& out, const Header& h, RtklibFormat format, const std::string& source) {
     if (out.epochs.empty()) throw parse_error(source, 0, 0, "no solution epochs");
 
     Layout layout = h.layout;
@@ -443,7 +430,125 @@ SolutionFile parse_rtklib_pos(const std::string& text, const std::string& source
             break;
     }
     out.time_system = h.time_system;
+}
+
+// The file line by line: the reference for parse_in_chunks(), and what reports a bad file's first error.
+SolutionFile parse_serially(const std::string& text, const std::string& source, RtklibFormat format) {
+    SolutionFile out;
+    out.path = source;
+    Header h;
+    std::vector<Token> tok;
+    detail::TextLines lines(text);
+    std::string_view line;
+    while (lines.next(line)) {
+        const std::int64_t line_no = lines.number();
+        if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+        std::size_t first = 0;
+        while (first < line.size() && is_blank(line[first])) ++first;
+        if (first == line.size()) continue;
+        if (line[first] == '%') {
+            header_line(line, h, out, source, line_no);
+            check_named_format(format, line, source, line_no);
+            continue;
+        }
+        out.epochs.push_back(data_row(line, first, h, format, tok, source, line_no));
+    }
+    finish(out, h, format, source);
     return out;
+}
+
+// What one chunk of parse_in_chunks() found: its epochs (line numbers counted from the chunk's first line),
+// its `%` lines, and how many lines it has.
+struct Chunk {
+    std::vector<SolutionEpoch> epochs;
+    std::vector<std::pair<std::int64_t, std::string_view>> headers;
+    std::int64_t lines = 0;
+};
+
+constexpr std::size_t kChunkBytes = std::size_t{1} << 20;  // fixed, so the chunks never depend on the thread count
+
+// The same file as parse_serially() gives, its data rows parsed in fixed chunks on the library's threads
+// (parallel.hpp) and joined in order; nothing when the file is small, has no column titles before its first
+// data row (later titles could then change the rows' layout), or has any error: parse_serially() then
+// reports the first error where the file has it.
+std::optional<SolutionFile> parse_in_chunks(const std::string& text, const std::string& source, RtklibFormat format) {
+    try {
+        SolutionFile out;
+        out.path = source;
+        Header h;
+        detail::TextLines lines(text);
+        std::string_view line;
+        std::size_t rows_from = text.size();
+        std::int64_t first_row_line = 0;
+        while (lines.next(line)) {  // the header up to the first data row
+            const std::int64_t line_no = lines.number();
+            std::string_view trimmed = line;
+            if (!trimmed.empty() && trimmed.back() == '\r') trimmed.remove_suffix(1);
+            std::size_t first = 0;
+            while (first < trimmed.size() && is_blank(trimmed[first])) ++first;
+            if (first == trimmed.size()) continue;
+            if (trimmed[first] != '%') {
+                rows_from = static_cast<std::size_t>(line.data() - text.data());
+                first_row_line = line_no;
+                break;
+            }
+            header_line(trimmed, h, out, source, line_no);
+            check_named_format(format, trimmed, source, line_no);
+        }
+        if (!h.have_title || text.size() - rows_from < 2 * kChunkBytes) return std::nullopt;
+        std::vector<std::size_t> bounds = {rows_from};  // each chunk ends after a '\n'
+        while (bounds.back() < text.size()) {
+            const std::size_t eol = text.size() - bounds.back() > kChunkBytes ? text.find('\n', bounds.back() + kChunkBytes) : std::string::npos;
+            bounds.push_back(eol == std::string::npos ? text.size() : eol + 1);
+        }
+        std::vector<Chunk> chunks(bounds.size() - 1);
+        allan::detail::parallel_for(static_cast<std::int64_t>(chunks.size()), [&](std::int64_t k) {
+            Chunk& c = chunks[static_cast<std::size_t>(k)];
+            const std::string_view piece(text.data() + bounds[static_cast<std::size_t>(k)],
+                                         bounds[static_cast<std::size_t>(k) + 1] - bounds[static_cast<std::size_t>(k)]);
+            c.epochs.reserve(piece.size() / 64);  // an RTKLIB row is well over 64 bytes
+            std::vector<Token> tok;
+            detail::TextLines piece_lines(piece);
+            std::string_view l;
+            while (piece_lines.next(l)) {
+                const std::int64_t line_no = piece_lines.number();
+                if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
+                std::size_t first = 0;
+                while (first < l.size() && is_blank(l[first])) ++first;
+                if (first == l.size()) continue;
+                if (l[first] == '%') c.headers.emplace_back(line_no, l);
+                else c.epochs.push_back(data_row(l, first, h, format, tok, source, line_no));
+            }
+            c.lines = piece_lines.number();
+        });
+        std::size_t epochs = 0;
+        for (const Chunk& c : chunks) epochs += c.epochs.size();
+        out.epochs.reserve(epochs);
+        std::int64_t before = first_row_line - 1;  // lines before the chunk
+        for (const Chunk& c : chunks) {
+            for (const auto& [line_no, l] : c.headers) {  // in file order; they cannot change how a row reads
+                header_line(l, h, out, source, before + line_no);
+                check_named_format(format, l, source, before + line_no);
+            }
+            for (SolutionEpoch e : c.epochs) {
+                e.line += before;
+                out.epochs.push_back(e);
+            }
+            before += c.lines;
+        }
+        finish(out, h, format, source);
+        return out;
+    } catch (...) {
+        return std::nullopt;
+    }
+}
+
+}  // namespace
+
+SolutionFile parse_rtklib_pos(const std::string& text, const std::string& source, RtklibFormat format) {
+    detail::require_text(text, source);
+    if (std::optional<SolutionFile> out = parse_in_chunks(text, source, format)) return std::move(*out);
+    return parse_serially(text, source, format);
 }
 
 SolutionFile read_rtklib_pos(const std::string& path, RtklibFormat format) {
