@@ -222,6 +222,10 @@ T load_little(const char* p) {
     return v;
 }
 
+// Whether a sample may enter a series: NaN (a missing sample) may; ±∞ and values whose square overflows
+// (|v| > largest) may not.
+bool allowed(double v, double largest) { return std::abs(v) <= largest || v != v; }
+
 // The first bad value of a task: its byte, and why.
 struct BadValue {
     std::size_t byte = std::numeric_limits<std::size_t>::max();
@@ -239,7 +243,7 @@ bool convert(const char* data, const Layout& l, std::int64_t col, std::int64_t f
     const char* p = data + l.byte_of(first, col);
     for (std::int64_t i = first; i < last; ++i, p += stride) {
         const auto v = static_cast<double>(load_little<T>(p));
-        ok &= std::abs(v) <= largest || v != v;  // NaN (a missing sample) passes; ±∞ and overflowing squares do not
+        ok &= allowed(v, largest);
         to[i] = v;
     }
     return ok;
@@ -250,7 +254,7 @@ BadValue first_bad(const char* data, const Layout& l, std::int64_t col, std::int
     const double largest = largest_series_value();
     for (std::int64_t i = first; i < last; ++i) {
         const auto v = static_cast<double>(load_little<T>(data + l.byte_of(i, col)));
-        if (!(std::abs(v) <= largest || v != v)) return {l.byte_of(i, col), i, col, v};
+        if (!allowed(v, largest)) return {l.byte_of(i, col), i, col, v};
     }
     return {};
 }
@@ -450,7 +454,7 @@ std::optional<std::vector<MappedColumn>> map_binary_columns(const std::string& p
         const double* v = out[static_cast<std::size_t>(t / chunks)].data_;
         const std::int64_t first = (t % chunks) * kChunkRows, last = std::min(l.rows, first + kChunkRows);
         bool good = true;
-        for (std::int64_t i = first; i < last; ++i) good &= std::abs(v[i]) <= largest || v[i] != v[i];
+        for (std::int64_t i = first; i < last; ++i) good &= allowed(v[i], largest);
         ok[static_cast<std::size_t>(t)] = good;
     });
     throw_first_bad(bytes, l, path, columns, ok, chunks);

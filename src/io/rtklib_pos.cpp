@@ -432,6 +432,14 @@ void finish(SolutionFile& out, const Header& h, RtklibFormat format, const std::
     out.time_system = h.time_system;
 }
 
+// Drops a line's '\r' (CRLF files) and returns where its content starts: line.size() for a blank line.
+std::size_t content_start(std::string_view& line) {
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    std::size_t first = 0;
+    while (first < line.size() && is_blank(line[first])) ++first;
+    return first;
+}
+
 // The file line by line: the reference for parse_in_chunks(), and what reports a bad file's first error.
 SolutionFile parse_serially(const std::string& text, const std::string& source, RtklibFormat format) {
     SolutionFile out;
@@ -442,9 +450,7 @@ SolutionFile parse_serially(const std::string& text, const std::string& source, 
     std::string_view line;
     while (lines.next(line)) {
         const std::int64_t line_no = lines.number();
-        if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-        std::size_t first = 0;
-        while (first < line.size() && is_blank(line[first])) ++first;
+        const std::size_t first = content_start(line);
         if (first == line.size()) continue;
         if (line[first] == '%') {
             header_line(line, h, out, source, line_no);
@@ -483,9 +489,7 @@ std::optional<SolutionFile> parse_in_chunks(const std::string& text, const std::
         while (lines.next(line)) {  // the header up to the first data row
             const std::int64_t line_no = lines.number();
             std::string_view trimmed = line;
-            if (!trimmed.empty() && trimmed.back() == '\r') trimmed.remove_suffix(1);
-            std::size_t first = 0;
-            while (first < trimmed.size() && is_blank(trimmed[first])) ++first;
+            const std::size_t first = content_start(trimmed);
             if (first == trimmed.size()) continue;
             if (trimmed[first] != '%') {
                 rows_from = static_cast<std::size_t>(line.data() - text.data());
@@ -512,9 +516,7 @@ std::optional<SolutionFile> parse_in_chunks(const std::string& text, const std::
             std::string_view l;
             while (piece_lines.next(l)) {
                 const std::int64_t line_no = piece_lines.number();
-                if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
-                std::size_t first = 0;
-                while (first < l.size() && is_blank(l[first])) ++first;
+                const std::size_t first = content_start(l);
                 if (first == l.size()) continue;
                 if (l[first] == '%') c.headers.emplace_back(line_no, l);
                 else c.epochs.push_back(data_row(l, first, h, format, tok, source, line_no));
