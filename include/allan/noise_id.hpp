@@ -261,6 +261,10 @@ public:
             need.swap(next);
         }
     }
+    /// Lag-1 sums of order `order` computed elsewhere (Lag1WhileSumming), for the m of `ms`.
+    void adopt_lag1(const std::vector<std::int64_t>& ms, int order, const std::vector<Lag1Sums<Acc>>& sums) {
+        for (std::size_t j = 0; j < ms.size(); ++j) lag1_[{ms[j], order}] = sums[j];
+    }
     /// ρ = r1/(1 + r1) of the order-d series at m, from the prepared sums.
     double rho(std::int64_t m, int order) const {
         const double r1 = lag1_from_sums(lag1_.at({m, order}));

@@ -126,12 +126,19 @@ BasicCurve<Scalar> statistic_curve(Statistic stat, const Eigen::DenseBase<Derive
         throw_invalid_argument("the confidence must lie in (0, 1), got " + std::to_string(intervals.confidence));
     if (intervals.compute && intervals.alpha_given && (intervals.alpha < -2 || intervals.alpha > 2))
         throw_invalid_argument("alpha must be one of 2, 1, 0, -1, -2, got " + std::to_string(intervals.alpha));
-    const PhaseSeries<Acc> s = make_phase_series<Acc>(data, tau0, kind, gaps);
+    const bool corrects = bias == BiasCorrection::stable32 && (stat == Statistic::totdev || stat == Statistic::htotdev);
+    const bool identifies = (intervals.compute || corrects) && !intervals.alpha_given;
+    // The lag-1 sums of the grid's power-of-two m computed as the phase is written (rate data; a listed
+    // grid is left to the later pass, so that its errors come after the data's).
+    std::vector<std::int64_t> early_ms;
+    if (identifies && kind == DataKind::rate && !grid.is_explicit() && data.size() >= 2)
+        early_ms = grid.cluster_sizes(max_cluster_size(stat, data.size() + 1));
+    Lag1WhileSumming<Acc> early_lag1(early_ms, lag1_min_points);
+    const PhaseSeries<Acc> s = make_phase_series<Acc>(data, tau0, kind, gaps, early_ms.empty() ? nullptr : &early_lag1);
 
     BasicCurve<Scalar> curve = start_curve<Scalar>(
         stat, kind, tau0, s, kind == DataKind::rate && !windowed_total(stat) ? gaps.policy : GapPolicy::strict,
         gaps.min_valid, intervals.compute ? intervals.confidence : 0.0, total_family(stat) ? bias : BiasCorrection::none);
-    const bool corrects = bias == BiasCorrection::stable32 && (stat == Statistic::totdev || stat == Statistic::htotdev);
 
     const std::vector<std::int64_t> ms = grid.cluster_sizes(max_cluster_size(stat, s.points()));
     // What each statistic needs beyond the phase series, built once for all m.
@@ -143,7 +150,8 @@ BasicCurve<Scalar> statistic_curve(Statistic stat, const Eigen::DenseBase<Derive
     PhaseSeries<Acc> reflected;
     if (stat == Statistic::totdev) reflected = reflect_both_ends(s);
     NoiseIdContext<Acc> noise_context(s);
-    if ((intervals.compute || corrects) && !intervals.alpha_given) {
+    noise_context.adopt_lag1(early_lag1.cluster_sizes(), 0, early_lag1.sums());
+    if (identifies) {
         // The kernel's overlapping Allan sums serve the B1 fallback; the lag-1 sums of every m in one pass.
         if (all_at_once && stat == Statistic::oadev)
             for (std::size_t j = 0; j < ms.size(); ++j) noise_context.remember_overlapping_avar(ms[j], overlapping[j]);

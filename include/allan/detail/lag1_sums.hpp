@@ -23,6 +23,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <optional>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -147,6 +148,39 @@ __attribute__((target("avx2,fma"))) void add_difference_sums_avx2(const double* 
 }
 #endif
 
+// to[i] = from[2i] for i < (points + 1) / 2, in place when to == from (each step loads before it stores,
+// and never stores beyond what it has loaded); returns the points kept.
+template <class Acc>
+std::int64_t keep_even_points_portable(const Acc* from, std::int64_t points, Acc* to) {
+    const std::int64_t kept = (points + 1) / 2;
+    for (std::int64_t i = 0; i < kept; ++i) to[i] = from[2 * i];
+    return kept;
+}
+
+#if ALLAN_SIMD_X86
+__attribute__((target("avx2,fma"))) inline std::int64_t keep_even_points_avx2(const double* from, std::int64_t points, double* to) {
+    const std::int64_t kept = (points + 1) / 2;
+    std::int64_t i = 0;
+    for (; 2 * i + 16 <= points; i += 8) {
+        const __m256d v0 = _mm256_loadu_pd(from + 2 * i), v1 = _mm256_loadu_pd(from + 2 * i + 4);
+        const __m256d v2 = _mm256_loadu_pd(from + 2 * i + 8), v3 = _mm256_loadu_pd(from + 2 * i + 12);
+        _mm256_storeu_pd(to + i, _mm256_permute4x64_pd(_mm256_unpacklo_pd(v0, v1), 0xD8));  // lanes 0, 2 of each
+        _mm256_storeu_pd(to + i + 4, _mm256_permute4x64_pd(_mm256_unpacklo_pd(v2, v3), 0xD8));
+    }
+    for (; i < kept; ++i) to[i] = from[2 * i];
+    return kept;
+}
+#endif
+
+template <class Acc>
+std::int64_t keep_even_points(const Acc* from, std::int64_t points, Acc* to) {
+#if ALLAN_SIMD_X86
+    if constexpr (std::is_same_v<Acc, double>)
+        if (simd_path() != SimdPath::portable) return keep_even_points_avx2(from, points, to);
+#endif
+    return keep_even_points_portable(from, points, to);
+}
+
 template <int Q, class Acc>
 void add_difference_sums_dispatched(const Acc* p, std::int64_t count, std::int64_t lagged, Acc c, Lag1Sums<Acc>& out) {
 #if ALLAN_SIMD_X86
@@ -270,12 +304,8 @@ public:
             if (!owned(m, k0, count, lagged)) continue;
             const Acc* p = x + first;
             if (L > 0) {
-                for (; built < L; ++built) {
-                    const Acc* from = built == 0 ? x + first : level.data();
-                    const std::int64_t halves = (built_points + 1) / 2;
-                    for (std::int64_t i = 0; i < halves; ++i) level[i] = from[2 * i];  // in place from level 1 on
-                    built_points = halves;
-                }
+                for (; built < L; ++built)  // in place from level 1 on
+                    built_points = keep_even_points(built == 0 ? x + first : level.data(), built_points, level.data());
                 // The points past the chunk that its last values reach (at most q + 1).
                 const std::int64_t points = std::max(count, lagged + 1) + q_;
                 for (std::int64_t i = built_points; i < points; ++i) level[i] = x[(k0 + i) * m];
@@ -314,6 +344,51 @@ private:
     std::vector<Acc> shift_;
     std::vector<std::pair<int, std::size_t>> halved_;
     std::vector<std::size_t> gathered_;
+};
+
+/// The order-0 sums of the power-of-two m up to Lag1Pass's chunk (the ones it halves) with at least
+/// `min_values` values, computed while make_phase_series writes the phase of gap-free rate data
+/// (PhaseObserver): each chunk as soon as the points it reads are written, still in cache, instead of in a
+/// later pass that reads the whole phase from memory again. The same Lag1Pass, so the same bits as
+/// lag1_sums(s, cluster_sizes(), 0).
+template <class Acc>
+class Lag1WhileSumming : public PhaseObserver<Acc> {
+public:
+    Lag1WhileSumming(std::vector<std::int64_t> candidates, std::int64_t min_values)
+        : candidates_(std::move(candidates)), min_values_(min_values) {}
+
+    void begin(const PhaseSeries<Acc>& s) override {
+        if (s.has_gaps() || s.kind != DataKind::rate) return;
+        for (std::int64_t m : candidates_)
+            if (m >= 1 && m <= Lag1Pass<Acc>::chunk && (m & (m - 1)) == 0 && decimated_values(s, m) >= min_values_)
+                ms_.push_back(m);
+        std::sort(ms_.begin(), ms_.end());
+        ms_.erase(std::unique(ms_.begin(), ms_.end()), ms_.end());
+        blocks_ = (s.samples + samples_per_block - 1) / samples_per_block;
+        if (!ms_.empty()) pass_.emplace(s, ms_, 0);
+    }
+    // Block b's chunks read points up to 2·chunk past the block, which block b + 1 holds.
+    void block_ready(std::int64_t block) override {
+        if (!pass_) return;
+        constexpr std::int64_t per_block = samples_per_block / Lag1Pass<Acc>::chunk;
+        const std::int64_t end = block + 1 == blocks_ ? pass_->tasks() : std::min((block + 1) * per_block, pass_->tasks());
+        for (std::int64_t c = block * per_block; c < end; ++c) pass_->run(c);
+    }
+    void end() override {
+        if (!pass_) return;
+        sums_ = pass_->sums();
+        pass_.reset();  // it refers to the series, which is about to move
+    }
+    /// The m computed (empty for phase data or a series with gaps) and their sums.
+    const std::vector<std::int64_t>& cluster_sizes() const { return ms_; }
+    const std::vector<Lag1Sums<Acc>>& sums() const { return sums_; }
+
+private:
+    static_assert(samples_per_block % Lag1Pass<Acc>::chunk == 0 && samples_per_block >= 2 * Lag1Pass<Acc>::chunk);
+    std::vector<std::int64_t> candidates_, ms_;
+    std::int64_t min_values_, blocks_ = 0;
+    std::optional<Lag1Pass<Acc>> pass_;
+    std::vector<Lag1Sums<Acc>> sums_;
 };
 
 /// The sums of order `order` for each m of `ms` (each with at least 2 values of that order), in one pass

@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -212,13 +213,28 @@ void cumulative_block(const Eigen::DenseBase<Derived>& y, std::int64_t first, st
     total_lo = lo;
 }
 
+/// Work that reads the phase of rate data while the cumulative sum writes it, so that it finds the phase
+/// in cache rather than in memory: begin() once block 0 is written, then block_ready(b) once blocks
+/// b − 1, b and b + 1 are (the points x_{b·B} … x_{(b+2)·B}, B = samples_per_block), on whichever thread
+/// wrote the last of them, and end() when every point is written.
+template <class Acc>
+class PhaseObserver {
+public:
+    virtual ~PhaseObserver() = default;
+    virtual void begin(const PhaseSeries<Acc>& s) = 0;
+    virtual void block_ready(std::int64_t block) = 0;
+    virtual void end() = 0;
+};
+
 /// x_{k+1} = x_k + (y_k − mean), x_0 = 0, NaN samples adding nothing, in the fixed blocks of
 /// block_totals: each block's local running total (compensated) from the block's offset, the centred
 /// total of the blocks before it, which the block totals give exactly as Σ (hi + lo) − mean·valid (the
 /// product split exactly by fma): so every block is independent, runs on any thread, and each x_k is
 /// nearly exact — the same bits for any thread count.
+/// With an observer (see PhaseObserver), block 0 is written first, alone.
 template <class Acc, class Derived>
-void cumulative_sum(const Eigen::DenseBase<Derived>& y, Acc mean, const std::vector<BlockTotal<Acc>>& totals, Acc* x) {
+void cumulative_sum(const Eigen::DenseBase<Derived>& y, Acc mean, const std::vector<BlockTotal<Acc>>& totals, Acc* x,
+                    const PhaseSeries<Acc>* series = nullptr, PhaseObserver<Acc>* observer = nullptr) {
     const std::int64_t n = y.size(), blocks = static_cast<std::int64_t>(totals.size());
     x[0] = 0;
     std::vector<Acc> offsets(static_cast<std::size_t>(2 * blocks));
@@ -235,23 +251,45 @@ void cumulative_sum(const Eigen::DenseBase<Derived>& y, Acc mean, const std::vec
         neumaier_add(off_hi, off_lo, centred);
         off_lo += centred_error + (t.lo - product_error);
     }
+    auto write_block = [&](std::int64_t b) {
+        const auto u = static_cast<std::size_t>(2 * b);
+        const std::int64_t first = b * samples_per_block;
+        Acc total_hi, total_lo;
+        cumulative_block(y, first, std::min(samples_per_block, n - first), mean, offsets[u], offsets[u + 1],
+                         x + first + 1, total_hi, total_lo);
+    };
+    if (observer == nullptr) {
+        parallel_for(blocks, write_block, min_blocks_per_thread);
+        return;
+    }
+    // waiting[b]: how many of blocks b − 1, b, b + 1 are still to be written; whoever writes the last one
+    // hands block b to the observer.
+    std::vector<std::atomic<int>> waiting(static_cast<std::size_t>(blocks));
+    for (std::int64_t b = 0; b < blocks; ++b)
+        waiting[static_cast<std::size_t>(b)] = 1 + (b > 0 ? 1 : 0) + (b + 1 < blocks ? 1 : 0);
+    auto written = [&](std::int64_t b) {
+        for (std::int64_t c = std::max<std::int64_t>(b - 1, 0); c <= std::min(b + 1, blocks - 1); ++c)
+            if (waiting[static_cast<std::size_t>(c)].fetch_sub(1) == 1) observer->block_ready(c);
+    };
+    write_block(0);
+    observer->begin(*series);
+    written(0);
     parallel_for(
-        blocks,
-        [&](std::int64_t b) {
-            const auto u = static_cast<std::size_t>(2 * b);
-            const std::int64_t first = b * samples_per_block;
-            Acc total_hi, total_lo;
-            cumulative_block(y, first, std::min(samples_per_block, n - first), mean, offsets[u], offsets[u + 1],
-                             x + first + 1, total_hi, total_lo);
+        blocks - 1,
+        [&](std::int64_t t) {
+            write_block(t + 1);
+            written(t + 1);
         },
         min_blocks_per_thread);
+    observer->end();
 }
 
 /// Builds the working phase series from rate or phase samples at interval tau0 [s].
 /// Throws invalid_argument for empty or too short data, a bad tau0, or an infinite sample.
+/// `observer` (rate data only) reads the phase as it is written.
 template <class Acc, class Derived>
 PhaseSeries<Acc> make_phase_series(const Eigen::DenseBase<Derived>& data, double tau0, DataKind kind,
-                                   const GapOptions& gaps = GapOptions::strict()) {
+                                   const GapOptions& gaps = GapOptions::strict(), PhaseObserver<Acc>* observer = nullptr) {
     if (gaps.policy == GapPolicy::tolerant && !(gaps.min_valid > 0 && gaps.min_valid <= 1))
         throw_invalid_argument("min_valid must lie in (0, 1], got " + std::to_string(gaps.min_valid));
     if (!(std::isfinite(tau0) && tau0 > 0))
@@ -289,7 +327,7 @@ PhaseSeries<Acc> make_phase_series(const Eigen::DenseBase<Derived>& data, double
 
     s.x = WorkBuffer<Acc>(static_cast<std::size_t>(points));
     if (kind == DataKind::rate) {
-        cumulative_sum(data, mean, totals, s.x.data());
+        cumulative_sum(data, mean, totals, s.x.data(), &s, observer);
         s.to_variance = Acc(0.5);
         s.effective_samples = static_cast<double>(valid);
     } else {
