@@ -73,6 +73,8 @@ foreach(allan_path IN LISTS allan_simd_paths)
   endforeach()
 endforeach()
 
+add_subdirectory(strict_headers)
+
 # The SVG plots (svg_plot.hpp, analysis_plots.hpp), read back by an XML parser.
 find_package(EXPAT REQUIRED)
 allan_add_test(svg_plot_test)
@@ -109,19 +111,71 @@ if(ALLAN_BUILD_CLI)
   add_subdirectory(cli)
 endif()
 
-# The installed package, consumed by a standalone project (tests/package) exactly as a user would.
-# A sanitized install has sanitized archives, so the consumer is then built with the same flags.
-set(consumer_flags "")
-if(ALLAN_SANITIZE)
-  set(consumer_flags "-fsanitize=address,undefined -fno-omit-frame-pointer")
+# The installed package, consumed by standalone projects (tests/package) exactly as a user would: one
+# install into a scratch prefix (the fixture), then a CMake consumer of allan::allan + allan::io, a
+# header-only one on a machine without zlib and GeographicLib, and a pkg-config one.
+# A sanitized install has sanitized archives, so the consumers are then built with the same flags.
+if(ALLAN_INSTALL)
+  set(consumer_flags "")
+  if(ALLAN_SANITIZE)
+    set(consumer_flags "-fsanitize=address,undefined -fno-omit-frame-pointer")
+  endif()
+  find_program(ALLAN_PKG_CONFIG NAMES pkg-config pkgconf)
+  set(package_steps install consumer header_only)
+  if(ALLAN_PKG_CONFIG)
+    list(APPEND package_steps pkgconfig)
+  endif()
+  foreach(step IN LISTS package_steps)
+    add_test(NAME package_${step}
+             COMMAND ${CMAKE_COMMAND}
+                     -DALLAN_PACKAGE_STEP=${step}
+                     -DALLAN_BINARY_DIR=${PROJECT_BINARY_DIR}
+                     -DALLAN_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package
+                     -DALLAN_SCRATCH_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_scratch
+                     -DALLAN_TEST_DATA_DIR=${ALLAN_TEST_DATA_DIR}
+                     -DALLAN_CONFIG=$<CONFIG>
+                     -DALLAN_VERSION=${PROJECT_VERSION}
+                     -DALLAN_EXPECT_COMMAND=${ALLAN_BUILD_CLI}
+                     -DALLAN_CXX_COMPILER=${CMAKE_CXX_COMPILER}
+                     -DALLAN_PKG_CONFIG=${ALLAN_PKG_CONFIG}
+                     "-DALLAN_CONSUMER_FLAGS=${consumer_flags}"
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_package_test.cmake)
+    if(step STREQUAL "install")
+      set_tests_properties(package_install PROPERTIES TIMEOUT 120 FIXTURES_SETUP allan_installed)
+    else()
+      set_tests_properties(package_${step} PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE FIXTURES_REQUIRED allan_installed)
+    endif()
+  endforeach()
+
+  # The .deb and .tar.gz that `cpack` makes from this build tree: their contents, the .deb's dependencies,
+  # and the packaged command's --version.
+  find_program(ALLAN_DPKG_DEB dpkg-deb)
+  if(ALLAN_BUILD_CLI AND ALLAN_DPKG_DEB AND EXISTS "${PROJECT_BINARY_DIR}/CPackConfig.cmake")
+    add_test(NAME package_deb
+             COMMAND ${CMAKE_COMMAND}
+                     -DALLAN_BINARY_DIR=${PROJECT_BINARY_DIR}
+                     -DALLAN_SCRATCH_DIR=${CMAKE_CURRENT_BINARY_DIR}/deb_scratch
+                     -DALLAN_VERSION=${PROJECT_VERSION}
+                     -DALLAN_DPKG_DEB=${ALLAN_DPKG_DEB}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_deb_test.cmake)
+    set_tests_properties(package_deb PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+  endif()
 endif()
-add_test(NAME package_consumer
+
+if(ALLAN_BUILD_CLI)
+  # `allan --version` is "allan " and project(VERSION), on stdout, exit status 0.
+  add_test(NAME cli_version
+           COMMAND ${CMAKE_COMMAND} -DALLAN_EXECUTABLE=$<TARGET_FILE:allan_cli> -DALLAN_VERSION=${PROJECT_VERSION}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/package/check_version.cmake)
+endif()
+
+# allan as a subproject (add_subdirectory) of a parent project: no command, tests or install rules of its own,
+# the parent's build type left alone (tests/subproject).
+add_test(NAME package_subproject
          COMMAND ${CMAKE_COMMAND}
-                 -DALLAN_BINARY_DIR=${PROJECT_BINARY_DIR}
-                 -DALLAN_CONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package
-                 -DALLAN_SCRATCH_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_scratch
-                 -DALLAN_TEST_DATA_DIR=${ALLAN_TEST_DATA_DIR}
-                 -DALLAN_CONFIG=$<CONFIG>
-                 "-DALLAN_CONSUMER_FLAGS=${consumer_flags}"
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_package_test.cmake)
-set_tests_properties(package_consumer PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+                 -DALLAN_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DALLAN_PARENT_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/subproject
+                 -DALLAN_SCRATCH_DIR=${CMAKE_CURRENT_BINARY_DIR}/subproject_scratch
+                 -DALLAN_VERSION=${PROJECT_VERSION}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/subproject/run_subproject_test.cmake)
+set_tests_properties(package_subproject PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)

@@ -168,11 +168,11 @@ struct FilterResponse {
 /// The cubic through (s_j, y_j), j = 0 … 3, s_0 = 0, as coefficients of 1, s, s², s³ (Newton's divided
 /// differences, then expanded).
 inline std::array<double, 4> cubic_through(const std::array<double, 4>& s, std::array<double, 4> y) {
-    for (int level = 1; level < 4; ++level)
-        for (int j = 3; j >= level; --j) y[j] = (y[j] - y[j - 1]) / (s[j] - s[j - level]);
+    for (std::size_t level = 1; level < 4; ++level)
+        for (std::size_t j = 3; j >= level; --j) y[j] = (y[j] - y[j - 1]) / (s[j] - s[j - level]);
     std::array<double, 4> e{y[3], 0.0, 0.0, 0.0};
-    for (int j = 2; j >= 0; --j) {
-        for (int i = 3; i >= 1; --i) e[i] = e[i - 1] - s[j] * e[i];
+    for (std::size_t j = 3; j-- > 0;) {
+        for (std::size_t i = 3; i >= 1; --i) e[i] = e[i - 1] - s[j] * e[i];
         e[0] = y[j] - s[j] * e[0];
     }
     return e;

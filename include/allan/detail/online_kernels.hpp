@@ -74,7 +74,7 @@ ALLAN_ALWAYS_INLINE double lane_sum(const Lanes& v) { return (v[0] + v[2]) + (v[
 // out[g] = Σ_{j<count} ((x[j] − 2x[j−2^g m]) + x[j−2^{g+1} m])², x anchored at the terms' last points.
 template <int G>
 ALLAN_ALWAYS_INLINE void chain_body(const double* x, std::int64_t m, std::int64_t count, double* out) {
-    Lanes acc[G];
+    Lanes acc[static_cast<std::size_t>(G)];
     for (int g = 0; g < G; ++g) acc[g] = Lanes{0, 0, 0, 0};
     const Lanes two = {2, 2, 2, 2};
     std::int64_t j = 0;

@@ -50,7 +50,7 @@ struct PhaseSeries {
     /// Valid rate samples among y_a … y_{b−1} (rate data; b ≤ N).
     std::int64_t valid_samples(std::int64_t a, std::int64_t b) const {
         if (!has_gaps()) return b - a;
-        return (b - a) - static_cast<std::int64_t>(gaps_before[b] - gaps_before[a]);
+        return (b - a) - static_cast<std::int64_t>(gaps_until(b) - gaps_until(a));
     }
 
     /// Tolerant policy: m times the mean of the valid y among y_a … y_{a+m−1} (= x_{a+m} − x_a when none is
@@ -70,9 +70,9 @@ struct PhaseSeries {
     /// phase data: the points themselves (DESIGN §2 gap rule).
     bool term_valid(std::int64_t first, std::int64_t step, std::int64_t span) const {
         if (!has_gaps()) return true;
-        if (kind == DataKind::rate) return gaps_before[first + span] == gaps_before[first];
+        if (kind == DataKind::rate) return gaps_until(first + span) == gaps_until(first);
         for (std::int64_t k = first; k <= first + span; k += step)
-            if (gaps_before[k + 1] != gaps_before[k]) return false;
+            if (gaps_until(k + 1) != gaps_until(k)) return false;
         return true;
     }
 
@@ -81,8 +81,10 @@ struct PhaseSeries {
     bool span_valid(std::int64_t first, std::int64_t span) const {
         if (!has_gaps()) return true;
         const std::int64_t end = kind == DataKind::rate ? first + span : first + span + 1;
-        return gaps_before[end] == gaps_before[first];
+        return gaps_until(end) == gaps_until(first);
     }
+    /// Missing samples before sample k (gaps_before[k]).
+    std::uint32_t gaps_until(std::int64_t k) const { return gaps_before[static_cast<std::size_t>(k)]; }
 };
 
 /// Samples per block of the mean and the cumulative sum: blocks are fixed (never a function of the
