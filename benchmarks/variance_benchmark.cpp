@@ -2,6 +2,7 @@
 // Reproduce: cmake --workflow --preset bench && build/bench/benchmarks/variance_benchmark
 
 #include <allan/deviation.hpp>
+#include <allan/noise_id.hpp>
 #include <allan/parallel.hpp>
 #include <allan/simd.hpp>
 #include <allan/variance.hpp>
@@ -11,8 +12,11 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <memory>
 #include <random>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace {
 
@@ -122,8 +126,32 @@ void BM_StatisticOctave(benchmark::State& state) {
     }, 1000000);
 }
 
+// The R(n) verdicts of an all-τ grid of 1e5 white FM samples (the ~12 000 m whose B1 ratio points to PM), one
+// thread: by the scans alone (range 0) and with the block lower bound first, its construction included (range 1).
+void BM_RnVerdictsAllTaus(benchmark::State& state) {
+    const Eigen::VectorXd y = white(100000);
+    const auto s = allan::detail::make_phase_series<double>(y, 1.0, allan::DataKind::rate);
+    allan::detail::NoiseIdContext<double> context(s);
+    std::vector<std::pair<std::int64_t, allan::detail::TermSum<double>>> pm;
+    for (std::int64_t m = 1; m <= (s.points() - 1) / allan::detail::b1_min_clusters; ++m) {
+        if (allan::detail::decimated_values(s, m) >= allan::detail::lag1_min_points) continue;
+        allan::detail::TermSum<double> adev;
+        if (allan::detail::b1_mu(context, m, true, adev) == -2) pm.emplace_back(m, adev);
+    }
+    const double max_abs_x = Eigen::Map<const Eigen::ArrayXd>(s.x.data(), s.points()).abs().maxCoeff();
+    for (auto _ : state) {
+        std::unique_ptr<allan::detail::ModifiedSumLowerBound> lower;
+        if (state.range(0)) lower = std::make_unique<allan::detail::ModifiedSumLowerBound>(s);
+        int white_fm = 0;
+        for (const auto& [m, adev] : pm) white_fm += allan::detail::rn_alpha_fast(s, m, adev, max_abs_x, lower.get()) == 0;
+        benchmark::DoNotOptimize(white_fm);
+    }
+    state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(pm.size()));
+}
+
 }  // namespace
 
+BENCHMARK(BM_RnVerdictsAllTaus)->Arg(0)->Arg(1)->ArgNames({"bound"})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OverlappingAvarOctave)->RangeMultiplier(10)->Range(100000, 10000000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OverlappingAvarOctavePhase)->RangeMultiplier(10)->Range(100000, 10000000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AvarOctave)->RangeMultiplier(10)->Range(100000, 10000000)->Unit(benchmark::kMillisecond);

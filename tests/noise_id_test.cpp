@@ -176,6 +176,39 @@ TEST(NoiseIdRn, ScanSumIsWithinItsBoundOfThePrefixSumForm) {
     }
 }
 
+// The block lower bound of the modified sum (modified_scan.hpp) against the double-double prefix-sum form: never
+// above it at any block length, on white, random-walk and offset-and-drift data (which make Q_k large); close to
+// it for blocks of one term (Cauchy–Schwarz is then an equality) and for blocks of m/4 on white FM.
+TEST(NoiseIdRn, BlockLowerBoundIsBelowTheExactSum) {
+    Eigen::VectorXd drifting = gaussian_white(20011, 21);
+    for (Eigen::Index k = 0; k < drifting.size(); ++k) drifting(k) += 1e6 + 1e-3 * static_cast<double>(k);
+    const std::pair<const char*, Eigen::VectorXd> inputs[] = {{"white", gaussian_white(20011, 19)},
+                                                              {"random walk", cumulative(gaussian_white(20011, 23))},
+                                                              {"offset and drift", drifting}};
+    for (const auto& [name, data] : inputs) {
+        for (DataKind kind : {DataKind::rate, DataKind::phase}) {
+            const auto s = allan::detail::make_phase_series<double>(data, 1.0, kind, allan::GapOptions::strict());
+            const allan::detail::PrefixSum<double> prefix(s.x.data(), s.points());
+            const allan::detail::ModifiedSumLowerBound lower(s);
+            for (std::int64_t m : {1, 2, 3, 7, 100, 1001, 2500, 4000, 6669}) {
+                SCOPED_TRACE(std::string(name) + ", " + allan::to_string(kind) + ", m = " + std::to_string(m));
+                const double exact = static_cast<double>(allan::detail::sum_modified(s, prefix, m).sum);
+                for (std::int64_t block : {std::int64_t(1), std::int64_t(2), std::max<std::int64_t>(1, m / 4), m, 3 * m + 5})
+                    EXPECT_LE(lower(m, block), exact) << "block " << block;
+                // Not vacuous: on white data the rounding of Q (~N²·|x| at worst) costs at most ~1e-5 of the sum at
+                // blocks of one term, and white FM (white rate data, t smooth over m terms) keeps ~96 % at m/4.
+                if (std::string(name) == "white") {
+                    EXPECT_GT(lower(m, 1), (1.0 - 1e-4) * exact);
+                }
+                if (kind == DataKind::rate && std::string(name) == "white" && m >= 100) {
+                    EXPECT_GT(lower(m, m / 4), 0.9 * exact);
+                }
+            }
+            EXPECT_EQ(lower(s.points() / 3 + 1, 1), 0.0);  // no terms
+        }
+    }
+}
+
 // The R(n) verdict from the fast sum (with its early stop) is the verdict of the exact sums, wherever the fast
 // sum gives one, on every SIMD path, for the five power-law types at every m of the B1 region over many
 // seeds; and it gives one at almost every m.
@@ -189,13 +222,14 @@ TEST(NoiseIdRn, FastVerdictIsTheExactVerdict) {
         const allan::ScopedSimdPath scoped(path);
         for (const auto& [name, kind] : kinds) {
             const std::string type = name;
-            int decided = 0, asked = 0, stopped = 0;
+            int decided = 0, asked = 0, stopped = 0, by_bound = 0;
             std::map<int, int> verdicts;
             for (std::uint64_t seed = 1; seed <= 8; ++seed) {
                 Eigen::VectorXd data = type.find("flicker") == 0 ? flicker(seed) : gaussian_white(n, seed);
                 if (type == "random-walk FM") data = cumulative(data);
                 const auto s = allan::detail::make_phase_series<double>(data, 1.0, kind, allan::GapOptions::strict());
                 allan::detail::NoiseIdContext<double> context(s);
+                const allan::detail::ModifiedSumLowerBound lower(s);
                 for (std::int64_t m = 1 + static_cast<std::int64_t>(seed % 3); 3 * m < s.points(); m += 3) {
                     if (allan::detail::decimated_values(s, m) >= allan::detail::lag1_min_points ||
                         (s.points() - 1) / m < allan::detail::b1_min_clusters)
@@ -210,11 +244,18 @@ TEST(NoiseIdRn, FastVerdictIsTheExactVerdict) {
                     const std::int64_t total = s.points() - 3 * m + 1;
                     stopped += allan::detail::modified_scan_sum(s, m, allan::detail::rn_stop_sum(m, total, adev)).complete() ? 0 : 1;
                     ASSERT_EQ(fast, exact) << allan::to_string(path) << ", " << name << ", seed " << seed << ", m = " << m;
+                    // With the block lower bound (the all-τ path): the same verdict, most white FM without a scan.
+                    const int bounded = allan::detail::rn_alpha_fast(s, m, adev, -1, &lower);
+                    if (bounded != allan::detail::NoiseIdContext<double>::rn_undecided) {
+                        ASSERT_EQ(bounded, exact) << allan::to_string(path) << ", " << name << ", seed " << seed << ", m = " << m;
+                    }
+                    by_bound += lower(m, std::max<std::int64_t>(1, m / 4)) >= allan::detail::rn_stop_sum(m, total, adev) ? 1 : 0;
                 }
             }
             SCOPED_TRACE(std::string(allan::to_string(path)) + ", " + name);
             if (type == "white FM") {
                 EXPECT_GT(stopped, decided / 4);  // the early stop is taken, and agrees
+                EXPECT_GE(by_bound, stopped * 9 / 10);  // and the block bound settles nearly all of those
             }
             EXPECT_GE(decided, asked * 99 / 100);
             EXPECT_GT(asked, 2000);

@@ -37,7 +37,9 @@
 /// (prepare_noise_id), which stops as soon as its partial sum proves R(n) above both thresholds (white FM)
 /// and otherwise decides wherever R(n) lies farther than 1e-6 from a threshold; the rest (none in 13 000
 /// simulated cases) is decided from the exact sums. So the verdict is the exact sums' verdict at every m
-/// (rn_alpha_fast), and an all-τ grid of white FM sums about half the terms.
+/// (rn_alpha_fast). With many verdicts (an all-τ grid) a lower bound of the modified sum from second prefix
+/// sums, ~4N/m lookups per m, proves white FM first where it can (all 12 000 B1 points of PM type in 1e5
+/// white FM samples), and only the rest are scanned.
 
 #include <allan/curve.hpp>
 #include <allan/detail/lag1_sums.hpp>
@@ -482,17 +484,22 @@ inline double rn_stop_sum(std::int64_t m, std::int64_t total, const TermSum<doub
            (adev_terms.sum / static_cast<double>(adev_terms.n));
 }
 
-/// `max_abs_x`: max |x_k| when the caller has it (modified_scan_sum), else −1.
+/// `max_abs_x`: max |x_k| when the caller has it (modified_scan_sum), else −1. `lower`: the block lower bound of
+/// Σt² (modified_scan.hpp) when the caller built it; where it reaches the stop value (blocks of m/4 terms: ~4N/m
+/// lookups, about 1 % of a PM scan where it fails) the verdict is white FM without a scan, as the scan's early
+/// stop would give it.
 inline int rn_alpha_fast(const PhaseSeries<double>& s, std::int64_t m, const TermSum<double>& adev_terms,
-                         double max_abs_x = -1) {
+                         double max_abs_x = -1, const ModifiedSumLowerBound* lower = nullptr) {
     const RnThresholds thresholds = rn_thresholds(m);
     const std::int64_t total = s.points() - 3 * m + 1;
     if (total <= 0) return 2;  // no modified term: as rn_alpha_exact
     const double above = rn_above(m);
-    ModifiedScan scan = modified_scan_sum(s, m, rn_stop_sum(m, total, adev_terms), false, max_abs_x);
+    const double stop = rn_stop_sum(m, total, adev_terms);
+    if (lower && (*lower)(m, std::max<std::int64_t>(1, m / 4)) >= stop) return 0;
+    ModifiedScan scan = modified_scan_sum(s, m, stop, false, max_abs_x);
     // The bound from max |x| is loose where the phase drifts far (its steps are much smaller than x): gather them.
     if (!(scan.relative_error <= rn_fast_tolerance) && max_abs_x >= 0)
-        scan = modified_scan_sum(s, m, rn_stop_sum(m, total, adev_terms));
+        scan = modified_scan_sum(s, m, stop);
     if (!(scan.relative_error <= rn_fast_tolerance)) return NoiseIdContext<double>::rn_undecided;
     const double rn = rn_ratio(scan.sum, total, adev_terms, m);  // of the partial sum when stopped early
     if (!scan.complete()) return rn * (1.0 - rn_fast_tolerance) >= above ? 0 : NoiseIdContext<double>::rn_undecided;
@@ -594,10 +601,15 @@ void prepare_noise_id(NoiseIdContext<Acc>& context, const std::vector<std::int64
     }
     std::vector<std::function<void()>> tasks;
     if constexpr (std::is_same_v<Acc, double>) {
-        // Many verdicts (an all-τ grid): max |x| once, so that the scans need not gather their step sizes.
-        const double max_abs_x = pm.size() >= 16 ? ConstMap<double>(s.x.data(), s.points()).cwiseAbs().maxCoeff() : -1.0;
-        tasks = context.rn_tasks(pm, overlapping, [&s, max_abs_x](std::int64_t m, const TermSum<double>& adev_terms) {
-            return rn_alpha_fast(s, m, adev_terms, max_abs_x);
+        // Many verdicts (an all-τ grid): max |x| once, so that the scans need not gather their step sizes, and
+        // the block lower bound (one pass, 8 B per point), which settles white FM with ~100 lookups instead of
+        // a scan of tens of thousands of terms.
+        const bool many = pm.size() >= 16;
+        const double max_abs_x = many ? ConstMap<double>(s.x.data(), s.points()).cwiseAbs().maxCoeff() : -1.0;
+        std::shared_ptr<const ModifiedSumLowerBound> lower;
+        if (many && s.points() <= (std::int64_t(1) << 22)) lower = std::make_shared<const ModifiedSumLowerBound>(s);
+        tasks = context.rn_tasks(pm, overlapping, [&s, max_abs_x, lower](std::int64_t m, const TermSum<double>& adev_terms) {
+            return rn_alpha_fast(s, m, adev_terms, max_abs_x, lower.get());
         });
     }
     context.prepare_lag1(ms, dmax, tasks);
