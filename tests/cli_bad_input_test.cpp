@@ -108,7 +108,6 @@ std::vector<BadInput> corpus() {
         {"kalman_dt_0", "kalman --model 'white(N=1)' --dt 0", none, "dt"},
         {"kalman_negative_dt", "kalman --model 'white(N=1)' --dt -1", none, "dt"},
         {"kalman_trailing_plus", "kalman --model 'white(N=1)+' --dt 1", none, "column"},
-        {"kalman_flicker_without_band", "kalman --model 'flicker(B=1)' --dt 1", none, "band"},
         {"kalman_flicker_narrow_band", "kalman --model 'flicker(B=1)' --dt 1 --band 1,10", none, "two decades"},
         {"kalman_band_one_value", "kalman --model 'flicker(B=1)' --dt 1 --band 1", none, "--band"},
         {"errors_truncated_row", "errors --input {trunc}", {{"trunc", "@truncated"}}, "{trunc}:"},

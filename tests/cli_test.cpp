@@ -26,6 +26,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -738,12 +739,28 @@ TEST(CliKalman, FlickerBankReportsItsBand) {
     for (const auto& s : j.at("states")) EXPECT_EQ(s.at("type"), "gm");
 }
 
+// Without --band a flicker term gets [10·dt, 1e4·dt], capped at --span, and the bank meets the tolerance there.
+TEST(CliKalman, FlickerWithoutBandGetsTheDefaultBand) {
+    for (const auto& [args, lo, hi] : {std::tuple<std::string, double, double>{"--dt 1", 10.0, 1e4},
+                                       {"--dt 0.5", 5.0, 5e3},
+                                       {"--dt 1 --span 2000", 10.0, 2000.0}}) {
+        SCOPED_TRACE(args);
+        const CommandResult r = run_allan("kalman --model 'white(N=1e-2) + flicker(B=1e-3)' " + args + " --json");
+        ASSERT_EQ(r.status, 0) << r.err;
+        const auto j = nlohmann::json::parse(r.out);
+        EXPECT_DOUBLE_EQ(j.at("band")[0].get<double>(), lo);
+        EXPECT_DOUBLE_EQ(j.at("band")[1].get<double>(), hi);
+        EXPECT_LE(j.at("band_worst_error").get<double>(), 0.10);
+    }
+    // A span too short for two decades above 10·dt is refused, naming --band.
+    expect_one_line_failure("kalman --model 'flicker(B=1)' --dt 1 --span 500", "two decades");
+}
+
 TEST(CliKalman, BadArgumentsFailWithOneLine) {
     expect_one_line_failure("kalman --model 'gm(tc=1, sigma=1)'", "--dt");
     expect_one_line_failure("kalman --dt 1", "--model");
     expect_one_line_failure("kalman --model 'gm(tc=1 sigma=1)' --dt 1", "column");
     expect_one_line_failure("kalman --model 'white(N=1)' --dt 0", "dt");
-    expect_one_line_failure("kalman --model 'flicker(B=1)' --dt 1", "band");
     expect_one_line_failure("kalman --model 'flicker(B=1)' --dt 1 --band 1,10", "two decades");
     expect_one_line_failure("kalman --model 'flicker(B=1)' --dt 1 --band 1", "--band");
 }

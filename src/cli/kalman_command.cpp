@@ -10,10 +10,12 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <memory>
 #include <string>
+#include <variant>
 #include <vector>
 
 namespace allan::cli {
@@ -74,6 +76,14 @@ void print_matrix(const char* name, const Eigen::MatrixXd& a) {
     }
 }
 
+/// The flicker band without --band: [10·dt, 1e4·dt] (capped at --span).
+constexpr double default_band_lo = 10, default_band_hi = 1e4;
+
+bool model_has_flicker(const Model& model) {
+    return std::any_of(model.terms.begin(), model.terms.end(),
+                       [](const Term& t) { return std::holds_alternative<FlickerNoise>(t); });
+}
+
 void print_table(const std::string& spec, const StateSpaceModel& s) {
     std::printf("# model %s, dt %g s: %lld states, R = %.6e u^2 (white noise as measurement noise)\n", spec.c_str(), s.dt,
                 static_cast<long long>(s.size()), s.R);
@@ -100,6 +110,10 @@ void run_kalman(const KalmanCommandOptions& o) {
     if (!o.band.empty()) {
         if (o.band.size() != 2) throw invalid_argument("--band takes two values LO,HI in seconds, got " + std::to_string(o.band.size()));
         options = KalmanOptions::with_band(o.band[0], o.band[1]);
+    } else if (model_has_flicker(model)) {
+        // No band asked for: the three decades a filter at dt usually cares about, the span permitting.
+        const double hi = o.span > 0 ? std::min(default_band_hi * o.dt, o.span) : default_band_hi * o.dt;
+        options = KalmanOptions::with_band(default_band_lo * o.dt, hi);
     }
     options.span = o.span;
     const StateSpaceModel s = to_state_space(model, o.dt, options);
@@ -118,7 +132,7 @@ void add_kalman_command(CLI::App& app) {
     cmd->add_option("--model", o->model, "model SPEC, e.g. 'white(N=3.9e-3) + gm(tc=175.4, sigma=9.1e-3)'")->required();
     cmd->add_option("--dt", o->dt, "filter step in seconds")->required();
     cmd->add_option("--band", o->band, "LO,HI in seconds (>= two decades, LO >= dt): where a flicker term's GM bank must "
-                                       "match the plateau")
+                                       "match the plateau (default 10*dt to 1e4*dt, capped at --span)")
         ->delimiter(',');
     cmd->add_option("--span", o->span, "seconds: the span of the data the model describes (default 1e6 dt); a term whose "
                                        "initial variance exceeds 1e6x the model's Allan variance up to it is refused");
