@@ -46,9 +46,9 @@ add_test(NAME cli_kalman_table
 set_tests_properties(cli_kalman_table PROPERTIES PASS_REGULAR_EXPRESSION
   "2 states, R = 1\\.521000e-05.*gm +- +gm +tc=175\\.4 sigma=0\\.0091.*# Phi \\(2 x 2\\)\n +9\\.943150e-01 +0\\.000000e\\+00")
 # Each must fail on its own fault: a step that is not positive, a flicker band narrower than two decades
-# or missing, a bad SPEC, a missing --dt.
-foreach(bad IN ITEMS "white(N=1);--dt;0" "white(N=1);--dt;-1" "flicker(B=1);--dt;1;--band;1,10" "flicker(B=1);--dt;1"
-                     "white(N=1)+;--dt;1" "white(N=1)")
+# (given, or the default one cut short by --span), a bad SPEC, a missing --dt.
+foreach(bad IN ITEMS "white(N=1);--dt;0" "white(N=1);--dt;-1" "flicker(B=1);--dt;1;--band;1,10"
+                     "flicker(B=1);--dt;1;--span;500" "white(N=1)+;--dt;1" "white(N=1)")
   string(REPLACE "-1" "minus1" name "${bad}")
   string(REPLACE "+" "plus" name "${name}")
   string(REGEX REPLACE "[^A-Za-z0-9]+" "_" name "${name}")
