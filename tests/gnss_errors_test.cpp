@@ -4,6 +4,9 @@
 #include <allan/error.hpp>
 #include <allan/io/geodesy.hpp>
 #include <allan/io/gnss_errors.hpp>
+#include <allan/parallel.hpp>
+
+#include <GeographicLib/LocalCartesian.hpp>
 
 #include "support/matchers.hpp"
 #include "support/random.hpp"
@@ -149,6 +152,148 @@ TEST(GnssErrors, BaselineFilesUseTheirBase) {
     EXPECT_NEAR(based.e(1), 1.1, 1e-9);
     EXPECT_NEAR(based.n(1), 2.0, 1e-9);
     EXPECT_NEAR(based.u(1), -0.5, 1e-9);
+}
+
+// WGS84 geodetic → ECEF and the ENU rotation in long double, written out (Hofmann-Wellenhof et al., GNSS,
+// 2008, eqs. 5.5 and 5.17): an independent reference for the rotated-difference ENU of gnss_errors.
+struct LongEcef {
+    long double x, y, z;
+};
+LongEcef long_ecef(long double lat, long double lon, long double h) {
+    const long double f = 1 / 298.257223563L, e2 = f * (2 - f), deg = 3.14159265358979323846264338327950288L / 180;
+    const long double p = lat * deg, l = lon * deg, n = 6378137.0L / std::sqrt(1 - e2 * std::sin(p) * std::sin(p));
+    return {(n + h) * std::cos(p) * std::cos(l), (n + h) * std::cos(p) * std::sin(l), (n * (1 - e2) + h) * std::sin(p)};
+}
+std::array<long double, 3> long_enu(long double lat, long double lon, const LongEcef& d) {
+    const long double deg = 3.14159265358979323846264338327950288L / 180, p = lat * deg, l = lon * deg;
+    return {-std::sin(l) * d.x + std::cos(l) * d.y,
+            -std::sin(p) * std::cos(l) * d.x - std::sin(p) * std::sin(l) * d.y + std::cos(p) * d.z,
+            std::cos(p) * std::cos(l) * d.x + std::cos(p) * std::sin(l) * d.y + std::sin(p) * d.z};
+}
+LongEcef long_from_enu(long double lat, long double lon, const std::array<double, 3>& e) {
+    const long double deg = 3.14159265358979323846264338327950288L / 180, p = lat * deg, l = lon * deg;
+    return {-std::sin(l) * e[0] - std::sin(p) * std::cos(l) * e[1] + std::cos(p) * std::cos(l) * e[2],
+            std::cos(l) * e[0] - std::sin(p) * std::sin(l) * e[1] + std::cos(p) * std::sin(l) * e[2],
+            std::cos(p) * e[1] + std::sin(p) * e[2]};
+}
+
+TEST(GnssErrors, GeodeticPositionsAgreeWithLocalCartesianToANanometre) {
+    // GeographicLib's LocalCartesian (llh → ECEF → rotation, no reverse conversion) of points within ±1 km.
+    const Geodetic ref{36.103633693, 140.08631873, 69.750035};
+    const GeographicLib::LocalCartesian local(ref.lat, ref.lon, ref.h);
+    const Eigen::VectorXd noise = allan::test::gaussian_white(300, 7);
+    SolutionFile f;
+    f.path = "llh.pos";
+    f.kind = PositionKind::geodetic;
+    for (int i = 0; i < 100; ++i) {
+        SolutionEpoch e;
+        e.time = i;
+        e.a = ref.lat + 3e-3 * noise(3 * i);
+        e.b = ref.lon + 3e-3 * noise(3 * i + 1);
+        e.c = ref.h + 100 * noise(3 * i + 2);
+        f.epochs.push_back(e);
+    }
+    const ErrorSeries s = gnss_errors(f, ReferenceChoice::at(ref));
+    for (int i = 0; i < 100; ++i) {
+        double x = 0, y = 0, z = 0;
+        local.Forward(f.epochs[static_cast<std::size_t>(i)].a, f.epochs[static_cast<std::size_t>(i)].b, f.epochs[static_cast<std::size_t>(i)].c, x, y, z);
+        EXPECT_NEAR(s.e(i), x, 1e-9);
+        EXPECT_NEAR(s.n(i), y, 1e-9);
+        EXPECT_NEAR(s.u(i), z, 1e-9);
+    }
+}
+
+TEST(GnssErrors, BaselinesAgreeWithTheClosedFormToAFewNanometres) {
+    // e/n/u from a base, errors about a reference 300 m away: R(ref)ᵀ·(X_base + R(base)·enu − X_ref) in long double.
+    const Geodetic base{40.086179918, -105.206044414, 1575.6355}, ref{40.0880, -105.2040, 1580.0};
+    const Eigen::VectorXd noise = allan::test::gaussian_white(300, 11);
+    SolutionFile f;
+    f.path = "enu.pos";
+    f.kind = PositionKind::enu;
+    f.reference_geodetic = std::array<double, 3>{base.lat, base.lon, base.h};
+    for (int i = 0; i < 100; ++i) {
+        SolutionEpoch e;
+        e.time = i;
+        e.a = 120 + 50 * noise(3 * i);
+        e.b = -45 + 50 * noise(3 * i + 1);
+        e.c = 3 + 10 * noise(3 * i + 2);
+        f.epochs.push_back(e);
+    }
+    const ErrorSeries s = gnss_errors(f, ReferenceChoice::at(ref));
+    const LongEcef b = long_ecef(base.lat, base.lon, base.h), r = long_ecef(ref.lat, ref.lon, ref.h);
+    for (int i = 0; i < 100; ++i) {
+        const SolutionEpoch& e = f.epochs[static_cast<std::size_t>(i)];
+        const LongEcef d = long_from_enu(base.lat, base.lon, {e.a, e.b, e.c});
+        const auto enu = long_enu(ref.lat, ref.lon, {b.x + d.x - r.x, b.y + d.y - r.y, b.z + d.z - r.z});
+        // The two given points' ECEF in double are good to a few ulp of 6.4e6 m (ulp 9.3e-10 m): 3 nm.
+        EXPECT_NEAR(s.e(i), static_cast<double>(enu[0]), 3e-9);
+        EXPECT_NEAR(s.n(i), static_cast<double>(enu[1]), 3e-9);
+        EXPECT_NEAR(s.u(i), static_cast<double>(enu[2]), 3e-9);
+    }
+    // About the mean, no 6.4e6 m coordinate enters: R(mean)ᵀ·R(base)·(enu − mean enu), to 0.1 nm.
+    const ErrorSeries m = gnss_errors(f, ReferenceChoice::mean());
+    LongEcef mean{0, 0, 0};
+    for (const SolutionEpoch& e : f.epochs) {
+        const LongEcef d = long_from_enu(base.lat, base.lon, {e.a, e.b, e.c});
+        mean = {mean.x + d.x / 100, mean.y + d.y / 100, mean.z + d.z / 100};
+    }
+    for (int i = 0; i < 100; ++i) {
+        const SolutionEpoch& e = f.epochs[static_cast<std::size_t>(i)];
+        const LongEcef d = long_from_enu(base.lat, base.lon, {e.a, e.b, e.c});
+        const auto enu = long_enu(m.reference.lat, m.reference.lon, {d.x - mean.x, d.y - mean.y, d.z - mean.z});
+        EXPECT_NEAR(m.e(i), static_cast<double>(enu[0]), 1e-10);
+        EXPECT_NEAR(m.n(i), static_cast<double>(enu[1]), 1e-10);
+        EXPECT_NEAR(m.u(i), static_cast<double>(enu[2]), 1e-10);
+    }
+}
+
+TEST(GnssErrors, ChunkedGridAndErrorsDoNotDependOnTheThreadCount) {
+    // 200 000 epochs (several chunks) with gaps: bitwise the same for 1 and 3 threads; slots by their definition.
+    SolutionFile f;
+    f.path = "long.pos";
+    f.kind = PositionKind::enu;
+    f.reference_geodetic = std::array<double, 3>{36.1, 140.1, 70.0};
+    const Eigen::VectorXd noise = allan::test::gaussian_white(600000, 3, 0.01);
+    std::vector<std::int64_t> slot;
+    for (std::int64_t k = 0, i = 0; i < 200000; ++k) {
+        if (k % 1000 == 999) continue;  // a gap every 1000 s
+        SolutionEpoch e;
+        e.time = 1000.0 + static_cast<double>(k);
+        e.a = noise(3 * i);
+        e.b = noise(3 * i + 1);
+        e.c = noise(3 * i + 2);
+        e.line = i + 1;
+        f.epochs.push_back(e);
+        slot.push_back(k);
+        ++i;
+    }
+    ErrorSeries one, three;
+    {
+        const allan::ScopedThreads t(1);
+        one = gnss_errors(f, ReferenceChoice::mean());
+    }
+    {
+        const allan::ScopedThreads t(3);
+        three = gnss_errors(f, ReferenceChoice::mean());
+    }
+    EXPECT_EQ(one.grid.slot, slot);
+    EXPECT_EQ(three.grid.slot, slot);
+    EXPECT_EQ(one.gaps, slot.back() + 1 - 200000);
+    for (Eigen::Index k = 0; k < one.e.size(); ++k) {
+        ASSERT_EQ(std::isnan(one.e(k)), std::isnan(three.e(k)));
+        if (std::isnan(one.e(k))) continue;
+        ASSERT_EQ(one.e(k), three.e(k));
+        ASSERT_EQ(one.n(k), three.n(k));
+        ASSERT_EQ(one.u(k), three.u(k));
+    }
+    EXPECT_NEAR(one.e.array().isNaN().select(0, one.e).sum() / 200000, 0.0, 1e-12);  // about the mean
+    // A bad epoch in a late chunk and a later one in another: the message names the first, for any count.
+    f.epochs[150000].time = f.epochs[149999].time;
+    f.epochs[190000].time = f.epochs[189998].time - 1;
+    for (unsigned n : {1u, 3u}) {
+        const allan::ScopedThreads t(n);
+        expect_parse_error_at(f, 150001, "duplicate epoch");
+    }
 }
 
 TEST(GnssErrors, StatisticsByTheirDefinitions) {

@@ -3,6 +3,8 @@
 #include <allan/error.hpp>
 #include <allan/io/solution_reader.hpp>
 
+#include <optional>
+
 namespace allan::cli {
 
 void add_solution_options(CLI::App& cmd, SolutionOptions& o) {
@@ -42,7 +44,9 @@ SolutionErrors read_solution_errors(const SolutionOptions& o) {
         if (out.file.epochs.empty()) throw invalid_argument(o.input + ": no solution epochs");
         ref = io::ReferenceChoice::at(io::read_reference_file(o.ref_file, out.file.epochs.front().time));
     }
-    const io::SolutionFile kept = io::apply_window(out.file, window);
+    std::optional<io::SolutionFile> windowed;  // the whole file is not copied
+    if (!window.whole()) windowed = io::apply_window(out.file, window);
+    const io::SolutionFile& kept = windowed ? *windowed : out.file;
     out.errors = io::gnss_errors(kept, ref, o.quality);
     out.statistics = io::error_statistics(out.errors);
     if (o.window.given()) out.window = solution_window(window, out.file, kept, out.errors);

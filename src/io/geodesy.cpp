@@ -2,10 +2,11 @@
 #include <allan/io/geodesy.hpp>
 
 #include <GeographicLib/Geocentric.hpp>
-#include <GeographicLib/LocalCartesian.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 namespace allan::io {
 
@@ -21,35 +22,30 @@ Geodetic to_geodetic(const Ecef& p) {
     return g;
 }
 
-struct EnuFrame::Impl {
-    GeographicLib::LocalCartesian local;
-};
-
 EnuFrame::EnuFrame(const Geodetic& origin) : origin_(origin) {
     if (!(std::isfinite(origin.lat) && std::isfinite(origin.lon) && std::isfinite(origin.h)) || std::abs(origin.lat) > 90)
         throw invalid_argument("reference point: latitude must lie in [-90, 90] and every coordinate be finite, got " +
                                std::to_string(origin.lat) + ", " + std::to_string(origin.lon) + ", " +
                                std::to_string(origin.h));
-    impl_ = std::make_unique<Impl>(Impl{GeographicLib::LocalCartesian(origin.lat, origin.lon, origin.h)});
+    // The rotation GeographicLib's LocalCartesian applies (Karney, GeographicLib Geocentric::Forward's M).
+    std::vector<double> m(9);
+    GeographicLib::Geocentric::WGS84().Forward(origin.lat, origin.lon, origin.h, origin_ecef_.x, origin_ecef_.y, origin_ecef_.z, m);
+    std::copy(m.begin(), m.end(), rotation_.begin());
 }
 
 EnuFrame::~EnuFrame() = default;
 EnuFrame::EnuFrame(EnuFrame&&) noexcept = default;
 EnuFrame& EnuFrame::operator=(EnuFrame&&) noexcept = default;
 
-Ecef EnuFrame::origin_ecef() const { return to_ecef(origin_); }
+Ecef EnuFrame::origin_ecef() const { return origin_ecef_; }
 
 std::array<double, 3> EnuFrame::enu(const Ecef& p) const {
-    const Geodetic g = to_geodetic(p);
-    std::array<double, 3> out{};
-    impl_->local.Forward(g.lat, g.lon, g.h, out[0], out[1], out[2]);
-    return out;
+    return enu_of_difference({p.x - origin_ecef_.x, p.y - origin_ecef_.y, p.z - origin_ecef_.z});
 }
 
 Ecef EnuFrame::ecef(const std::array<double, 3>& enu) const {
-    Geodetic g;
-    impl_->local.Reverse(enu[0], enu[1], enu[2], g.lat, g.lon, g.h);
-    return to_ecef(g);
+    const std::array<double, 3> d = difference_of_enu(enu);
+    return {origin_ecef_.x + d[0], origin_ecef_.y + d[1], origin_ecef_.z + d[2]};
 }
 
 }  // namespace allan::io

@@ -1,5 +1,6 @@
 #include <allan/error.hpp>
 #include <allan/io/gnss_errors.hpp>
+#include <allan/parallel.hpp>
 
 #include <algorithm>
 #include <array>
@@ -7,6 +8,8 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <utility>
+#include <vector>
 #include <optional>
 #include <string>
 
@@ -84,12 +87,23 @@ SolutionFile apply_window(const SolutionFile& file, const TimeWindow& window) {
     return out;
 }
 
-UniformGrid make_uniform_grid(const SolutionFile& file, double tolerance) {
+namespace {
+
+// Epochs per task of the per-epoch loops: fixed, so the tasks never depend on the thread count.
+constexpr std::int64_t kEpochChunk = std::int64_t{1} << 16;
+
+std::int64_t chunk_count(std::size_t items) { return (static_cast<std::int64_t>(items) + kEpochChunk - 1) / kEpochChunk; }
+
+// The items [begin, end) of chunk k of `items`.
+std::pair<std::size_t, std::size_t> chunk_range(std::int64_t k, std::size_t items) {
+    const auto begin = static_cast<std::size_t>(k * kEpochChunk);
+    return {begin, std::min(items, begin + static_cast<std::size_t>(kEpochChunk))};
+}
+
+// The grid as the file's order defines it, throwing at the first bad epoch: what the chunked loops of
+// make_uniform_grid() fall back on when one of them finds a bad epoch, so the message names the first one.
+[[noreturn]] void throw_first_grid_error(const SolutionFile& file, double tau0, double tolerance) {
     const auto& ep = file.epochs;
-    if (ep.size() < 2)
-        throw invalid_argument(file.path + ": " + std::to_string(ep.size()) + " solution epoch(s): at least 2 are needed");
-    // The modal interval, on a microsecond scale so that printed times with rounding still agree.
-    std::map<long long, std::int64_t> counts;
     for (std::size_t i = 1; i < ep.size(); ++i) {
         const double dt = ep[i].time - ep[i - 1].time;
         if (dt < 0)
@@ -97,23 +111,66 @@ UniformGrid make_uniform_grid(const SolutionFile& file, double tolerance) {
                               "time goes backwards (" + std::to_string(-dt) + " s before the epoch of line " +
                                   std::to_string(ep[i - 1].line) + ")");
         if (dt == 0) throw parse_error(file.path, ep[i].line, 0, "duplicate epoch (the same time as line " + std::to_string(ep[i - 1].line) + ")");
-        ++counts[std::llround(dt * 1e6)];
     }
+    for (const SolutionEpoch& e : ep) {
+        const double k = (e.time - ep.front().time) / tau0;
+        const double nearest = std::round(k);
+        if (std::abs(k - nearest) > tolerance)
+            throw parse_error(file.path, e.line, 0,
+                              "epoch off the " + std::to_string(tau0) + " s grid by " + std::to_string((k - nearest) * tau0) + " s");
+    }
+    throw error("make_uniform_grid: a chunk found a bad epoch that the file's order does not");  // unreachable
+}
+
+}  // namespace
+
+UniformGrid make_uniform_grid(const SolutionFile& file, double tolerance) {
+    const auto& ep = file.epochs;
+    if (ep.size() < 2)
+        throw invalid_argument(file.path + ": " + std::to_string(ep.size()) + " solution epoch(s): at least 2 are needed");
+    // The modal interval, on a microsecond scale so that printed times with rounding still agree. Each chunk
+    // counts the intervals ending in it (a file has few distinct ones: a short list beats a map).
+    const std::int64_t chunks = chunk_count(ep.size());
+    std::vector<std::vector<std::pair<long long, std::int64_t>>> chunk_counts(static_cast<std::size_t>(chunks));
+    std::vector<char> chunk_bad(static_cast<std::size_t>(chunks), 0);
+    allan::detail::parallel_for(chunks, [&](std::int64_t k) {
+        auto [begin, end] = chunk_range(k, ep.size());
+        auto& counts = chunk_counts[static_cast<std::size_t>(k)];
+        for (std::size_t i = std::max<std::size_t>(begin, 1); i < end; ++i) {
+            const double dt = ep[i].time - ep[i - 1].time;
+            if (dt < 0 || dt == 0) {
+                chunk_bad[static_cast<std::size_t>(k)] = 1;
+                return;
+            }
+            const long long us = std::llround(dt * 1e6);
+            auto at = std::find_if(counts.begin(), counts.end(), [&](const auto& c) { return c.first == us; });
+            if (at == counts.end()) at = counts.insert(counts.end(), {us, 0});
+            ++at->second;
+        }
+    });
+    if (std::find(chunk_bad.begin(), chunk_bad.end(), 1) != chunk_bad.end()) throw_first_grid_error(file, 1.0, kNaN);
+    std::map<long long, std::int64_t> counts;
+    for (const auto& chunk : chunk_counts)
+        for (const auto& [us, n] : chunk) counts[us] += n;
     const auto modal = std::max_element(counts.begin(), counts.end(),
                                         [](const auto& a, const auto& b) { return a.second < b.second; });
     UniformGrid g;
     g.tau0 = static_cast<double>(modal->first) * 1e-6;
     g.t0 = ep.front().time;
-    g.slot.reserve(ep.size());
-    for (const SolutionEpoch& e : ep) {
-        const double k = (e.time - g.t0) / g.tau0;
-        const double nearest = std::round(k);
-        if (std::abs(k - nearest) > tolerance)
-            throw parse_error(file.path, e.line, 0,
-                              "epoch off the " + std::to_string(g.tau0) + " s grid by " +
-                                  std::to_string((k - nearest) * g.tau0) + " s");
-        g.slot.push_back(static_cast<std::int64_t>(nearest));
-    }
+    g.slot.resize(ep.size());
+    allan::detail::parallel_for(chunks, [&](std::int64_t k) {
+        auto [begin, end] = chunk_range(k, ep.size());
+        for (std::size_t i = begin; i < end; ++i) {
+            const double at = (ep[i].time - g.t0) / g.tau0;
+            const double nearest = std::round(at);
+            if (std::abs(at - nearest) > tolerance) {
+                chunk_bad[static_cast<std::size_t>(k)] = 1;
+                return;
+            }
+            g.slot[i] = static_cast<std::int64_t>(nearest);
+        }
+    });
+    if (std::find(chunk_bad.begin(), chunk_bad.end(), 1) != chunk_bad.end()) throw_first_grid_error(file, g.tau0, tolerance);
     g.slots = g.slot.back() + 1;
     return g;
 }
@@ -134,69 +191,87 @@ ErrorSeries gnss_errors(const SolutionFile& file, const ReferenceChoice& referen
         const auto& r = *file.reference_geodetic;
         base.emplace(Geodetic{r[0], r[1], r[2]});
     }
-    // Every kept epoch in ECEF (or in the file's local frame when it has no base).
-    std::vector<std::array<double, 3>> points;
-    std::vector<std::int64_t> slots;
+    std::vector<std::size_t> kept_epochs;
+    kept_epochs.reserve(file.epochs.size());
     for (std::size_t i = 0; i < file.epochs.size(); ++i) {
-        const SolutionEpoch& e = file.epochs[i];
-        if (!kept(e)) {
-            ++out.filtered;
-            continue;
-        }
-        std::array<double, 3> p{};
-        if (file.kind == PositionKind::geodetic) {
-            const Ecef x = to_ecef(Geodetic{e.a, e.b, e.c});
-            p = {x.x, x.y, x.z};
-        } else if (file.kind == PositionKind::ecef || local_only) {
-            p = {e.a, e.b, e.c};
-        } else {
-            const Ecef x = base->ecef({e.a, e.b, e.c});
-            p = {x.x, x.y, x.z};
-        }
-        points.push_back(p);
-        slots.push_back(out.grid.slot[i]);
+        if (kept(file.epochs[i])) kept_epochs.push_back(i);
+        else ++out.filtered;
     }
-    out.epochs = static_cast<std::int64_t>(points.size());
-    if (points.empty()) throw invalid_argument(file.path + ": no solution is left after the quality filter");
+    out.epochs = static_cast<std::int64_t>(kept_epochs.size());
+    if (kept_epochs.empty()) throw invalid_argument(file.path + ": no solution is left after the quality filter");
 
-    // The mean about the first point keeps every digit of a 6e6 m coordinate.
-    std::array<double, 3> mean = points.front();
+    // Every kept epoch as its difference [m] from an anchor: the base of e/n/u positions, else the first kept
+    // point (in ECEF, or in the file's local frame when it has no base). Differences keep every digit of a
+    // 6e6 m coordinate, and e/n/u ones need no geodesy at all (R(base)·enu).
+    const auto epoch_at = [&](std::size_t j) -> const SolutionEpoch& { return file.epochs[kept_epochs[j]]; };
+    const auto position = [&](const SolutionEpoch& e) -> std::array<double, 3> {
+        if (file.kind != PositionKind::geodetic) return {e.a, e.b, e.c};
+        const Ecef x = to_ecef(Geodetic{e.a, e.b, e.c});
+        return {x.x, x.y, x.z};
+    };
+    const std::array<double, 3> anchor = base ? std::array<double, 3>{base->origin_ecef().x, base->origin_ecef().y, base->origin_ecef().z}
+                                              : position(epoch_at(0));
+    std::vector<std::array<double, 3>> offsets(kept_epochs.size());
+    const std::int64_t chunks = chunk_count(kept_epochs.size());
+    allan::detail::parallel_for(chunks, [&](std::int64_t k) {
+        auto [begin, end] = chunk_range(k, kept_epochs.size());
+        for (std::size_t j = begin; j < end; ++j) {
+            const SolutionEpoch& e = epoch_at(j);
+            if (base) {
+                offsets[j] = base->difference_of_enu({e.a, e.b, e.c});
+            } else {
+                const std::array<double, 3> p = position(e);
+                offsets[j] = {p[0] - anchor[0], p[1] - anchor[1], p[2] - anchor[2]};
+            }
+        }
+    });
+
+    // The mean difference, in file order (a sum that does not depend on the thread count).
+    std::array<double, 3> mean_offset{};
     {
         std::array<double, 3> sum{};
-        for (const auto& p : points)
-            for (int k = 0; k < 3; ++k) sum[static_cast<std::size_t>(k)] += p[static_cast<std::size_t>(k)] - points.front()[static_cast<std::size_t>(k)];
-        for (int k = 0; k < 3; ++k) mean[static_cast<std::size_t>(k)] += sum[static_cast<std::size_t>(k)] / static_cast<double>(points.size());
+        for (const auto& d : offsets)
+            for (std::size_t k = 0; k < 3; ++k) sum[k] += d[k];
+        for (std::size_t k = 0; k < 3; ++k) mean_offset[k] = sum[k] / static_cast<double>(offsets.size());
     }
 
     out.e = Eigen::VectorXd::Constant(out.grid.slots, kNaN);
     out.n = out.e;
     out.u = out.e;
+    // Each error from the reference's difference from the anchor: the file's own e/n/u axes when it has no
+    // base (no geodesy possible), else the ENU at the reference, R(ref)ᵀ·(d − d_ref).
+    std::array<double, 3> reference_offset = mean_offset;
+    std::optional<EnuFrame> frame;
     if (local_only) {
-        // No geodesy possible: the file's own e/n/u axes, about their mean.
         out.reference = {kNaN, kNaN, kNaN};
         out.reference_ecef = {kNaN, kNaN, kNaN};
-        for (std::size_t i = 0; i < points.size(); ++i) {
-            const auto s = static_cast<Eigen::Index>(slots[i]);
-            out.e(s) = points[i][0] - mean[0];
-            out.n(s) = points[i][1] - mean[1];
-            out.u(s) = points[i][2] - mean[2];
-        }
     } else {
         switch (reference.kind) {
-            case ReferenceChoice::Kind::mean: out.reference_ecef = {mean[0], mean[1], mean[2]}; break;
+            case ReferenceChoice::Kind::mean:
+                out.reference_ecef = {anchor[0] + mean_offset[0], anchor[1] + mean_offset[1], anchor[2] + mean_offset[2]};
+                break;
             case ReferenceChoice::Kind::ecef: out.reference_ecef = reference.ecef; break;
             case ReferenceChoice::Kind::geodetic: out.reference_ecef = to_ecef(reference.geodetic); break;
         }
         out.reference = reference.kind == ReferenceChoice::Kind::geodetic ? reference.geodetic : to_geodetic(out.reference_ecef);
-        const EnuFrame frame(out.reference);
-        for (std::size_t i = 0; i < points.size(); ++i) {
-            const auto enu = frame.enu(Ecef{points[i][0], points[i][1], points[i][2]});
-            const auto s = static_cast<Eigen::Index>(slots[i]);
+        frame.emplace(out.reference);
+        if (reference.kind != ReferenceChoice::Kind::mean) {
+            const Ecef x = frame->origin_ecef();
+            reference_offset = {x.x - anchor[0], x.y - anchor[1], x.z - anchor[2]};
+        }
+    }
+    allan::detail::parallel_for(chunks, [&](std::int64_t k) {
+        auto [begin, end] = chunk_range(k, kept_epochs.size());
+        for (std::size_t j = begin; j < end; ++j) {
+            const std::array<double, 3> d = {offsets[j][0] - reference_offset[0], offsets[j][1] - reference_offset[1],
+                                             offsets[j][2] - reference_offset[2]};
+            const std::array<double, 3> enu = frame ? frame->enu_of_difference(d) : d;
+            const auto s = static_cast<Eigen::Index>(out.grid.slot[kept_epochs[j]]);
             out.e(s) = enu[0];
             out.n(s) = enu[1];
             out.u(s) = enu[2];
         }
-    }
+    });
     out.gaps = out.grid.slots - out.epochs;
     return out;
 }
@@ -281,17 +356,24 @@ Convergence detect_convergence(const Eigen::Ref<const Eigen::VectorXd>& v, doubl
 
 ErrorStatistics error_statistics(const ErrorSeries& errors) {
     ErrorStatistics s;
-    s.e = axis_statistics(errors.e);
-    s.n = axis_statistics(errors.n);
-    s.u = axis_statistics(errors.u);
     std::vector<double> horizontal;
     double sum2 = 0;
-    for (Eigen::Index i = 0; i < errors.e.size(); ++i) {
-        if (std::isnan(errors.e(i))) continue;
-        const double r2 = errors.e(i) * errors.e(i) + errors.n(i) * errors.n(i);
-        horizontal.push_back(std::sqrt(r2));
-        sum2 += r2;
-    }
+    // Four independent serial passes, one task each: the axes, and the horizontal errors.
+    allan::detail::parallel_for(4, [&](std::int64_t task) {
+        if (task < 3) {
+            const Eigen::VectorXd* axis[] = {&errors.e, &errors.n, &errors.u};
+            AxisStatistics* into[] = {&s.e, &s.n, &s.u};
+            *into[task] = axis_statistics(*axis[task]);
+            return;
+        }
+        horizontal.reserve(static_cast<std::size_t>(errors.e.size()));
+        for (Eigen::Index i = 0; i < errors.e.size(); ++i) {
+            if (std::isnan(errors.e(i))) continue;
+            const double r2 = errors.e(i) * errors.e(i) + errors.n(i) * errors.n(i);
+            horizontal.push_back(std::sqrt(r2));
+            sum2 += r2;
+        }
+    });
     if (horizontal.empty()) return s;
     const std::size_t mid = horizontal.size() / 2;
     std::nth_element(horizontal.begin(), horizontal.begin() + static_cast<std::ptrdiff_t>(mid), horizontal.end());

@@ -4,7 +4,6 @@
 /// geodetic ↔ ECEF, and a local East/North/Up frame about a reference point.
 
 #include <array>
-#include <memory>
 
 namespace allan::io {
 
@@ -22,6 +21,8 @@ Ecef to_ecef(const Geodetic& p);
 Geodetic to_geodetic(const Ecef& p);
 
 /// The local tangent frame at a reference point: east, north, up [m] of any point from the reference.
+/// A point's ENU is the rotation of its ECEF difference from the origin, R(origin)ᵀ·(X − X₀), so only the
+/// origin needs geodesy; the difference form keeps every digit of points close to it.
 class EnuFrame {
 public:
     /// @throws allan::invalid_argument for a latitude beyond ±90° or a non-finite coordinate.
@@ -36,11 +37,23 @@ public:
     std::array<double, 3> enu(const Ecef& p) const;
     /// The point at east, north, up [m] from the origin.
     Ecef ecef(const std::array<double, 3>& enu) const;
+    /// East, north, up [m] of the point whose ECEF coordinates exceed the origin's by `d` [m]: R(origin)ᵀ·d.
+    std::array<double, 3> enu_of_difference(const std::array<double, 3>& d) const {
+        const auto& r = rotation_;
+        return {r[0] * d[0] + r[3] * d[1] + r[6] * d[2], r[1] * d[0] + r[4] * d[1] + r[7] * d[2],
+                r[2] * d[0] + r[5] * d[1] + r[8] * d[2]};
+    }
+    /// The ECEF difference [m] from the origin of the point at east, north, up `enu` [m]: R(origin)·enu.
+    std::array<double, 3> difference_of_enu(const std::array<double, 3>& enu) const {
+        const auto& r = rotation_;
+        return {r[0] * enu[0] + r[1] * enu[1] + r[2] * enu[2], r[3] * enu[0] + r[4] * enu[1] + r[5] * enu[2],
+                r[6] * enu[0] + r[7] * enu[1] + r[8] * enu[2]};
+    }
 
 private:
-    struct Impl;
     Geodetic origin_;
-    std::unique_ptr<Impl> impl_;
+    Ecef origin_ecef_;
+    std::array<double, 9> rotation_{};  // row-major R: ECEF = R·ENU (GeographicLib's Geocentric M)
 };
 
 }  // namespace allan::io
