@@ -5,15 +5,21 @@ project(allan VERSION 0.1.0
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
+include(GenerateExportHeader)
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(allan_warnings)
 include(allan_sanitizers)
 
+# Every option is listed in README.md ("Build options"). As a subproject (add_subdirectory, FetchContent)
+# allan builds only the two libraries: no command, tests, examples or install rules unless asked for.
 option(ALLAN_BUILD_BENCHMARKS "Build the Google Benchmark programs" OFF)
 option(ALLAN_BUILD_EXAMPLES "Build the example programs" ${PROJECT_IS_TOP_LEVEL})
-option(ALLAN_BUILD_CLI "Build the allan command" ON)
+option(ALLAN_BUILD_CLI "Build the allan command (needs CLI11 and nlohmann-json)" ${PROJECT_IS_TOP_LEVEL})
+option(ALLAN_INSTALL "Add allan's install rules (headers, libraries, command, CMake and pkg-config files)"
+       ${PROJECT_IS_TOP_LEVEL})
 
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+# A parent project's build type is its own business.
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
@@ -21,14 +27,23 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)  # header-only Boost.Math: chi-square quantiles
 find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)  # allan/parallel.hpp
-# Debian's libgeographiclib-dev ships a find module, not a package config.
-list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
+# cmake/FindGeographicLib.cmake: GeographicLib's config package if installed, else the header and library
+# (Debian ships no config package); either way the imported target GeographicLib::GeographicLib. Put
+# first, so that a parent project's own FindGeographicLib (one setting only variables) is not taken.
+set(allan_saved_module_path "${CMAKE_MODULE_PATH}")
+list(PREPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 find_package(GeographicLib REQUIRED)
+set(CMAKE_MODULE_PATH "${allan_saved_module_path}")
+
+# The version header, generated from project(VERSION) into the build tree and installed with the others.
+set(ALLAN_GENERATED_INCLUDE_DIR "${PROJECT_BINARY_DIR}/include")
+configure_file(cmake/version.hpp.in "${ALLAN_GENERATED_INCLUDE_DIR}/allan/version.hpp" @ONLY)
 
 # --- allan::allan: the header-only kernels -------------------------------------------------------
 add_library(allan INTERFACE)
 add_library(allan::allan ALIAS allan)
 target_include_directories(allan INTERFACE "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>"
+                                           "$<BUILD_INTERFACE:${ALLAN_GENERATED_INCLUDE_DIR}>"
                                            "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
 target_compile_features(allan INTERFACE cxx_std_17)
 target_link_libraries(allan INTERFACE Eigen3::Eigen Boost::headers Threads::Threads)
@@ -51,9 +66,23 @@ add_library(allan_io
   src/report/svg_plot.cpp
 )
 add_library(allan::io ALIAS allan_io)
-set_target_properties(allan_io PROPERTIES EXPORT_NAME io OUTPUT_NAME allan_io POSITION_INDEPENDENT_CODE ON)
-target_link_libraries(allan_io PUBLIC allan::allan PRIVATE ZLIB::ZLIB ${GeographicLib_LIBRARIES})
-target_include_directories(allan_io PRIVATE ${GeographicLib_INCLUDE_DIRS})
+# Static by default, shared with BUILD_SHARED_LIBS=ON. Before 1.0 a minor version may break the ABI, so
+# the soname carries major.minor (liballan_io.so.0.1) until then.
+if(PROJECT_VERSION_MAJOR EQUAL 0)
+  set(ALLAN_SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+else()
+  set(ALLAN_SOVERSION ${PROJECT_VERSION_MAJOR})
+endif()
+set_target_properties(allan_io PROPERTIES EXPORT_NAME io OUTPUT_NAME allan_io POSITION_INDEPENDENT_CODE ON
+                                          VERSION ${PROJECT_VERSION} SOVERSION ${ALLAN_SOVERSION})
+# <allan/io/export.hpp>: ALLAN_IO_EXPORT for declarations of a shared allan_io (ALLAN_IO_STATIC_DEFINE when static).
+generate_export_header(allan_io BASE_NAME allan_io
+                       EXPORT_FILE_NAME "${ALLAN_GENERATED_INCLUDE_DIR}/allan/io/export.hpp")
+get_target_property(allan_io_type allan_io TYPE)
+if(allan_io_type STREQUAL "STATIC_LIBRARY")
+  target_compile_definitions(allan_io PUBLIC ALLAN_IO_STATIC_DEFINE)
+endif()
+target_link_libraries(allan_io PUBLIC allan::allan PRIVATE ZLIB::ZLIB GeographicLib::GeographicLib)
 allan_target_warnings(allan_io)
 allan_target_sanitizers(allan_io)
 
@@ -71,7 +100,11 @@ if(ALLAN_BUILD_CLI)
   target_link_libraries(allan_cli PRIVATE allan::allan allan::io CLI11::CLI11 nlohmann_json::nlohmann_json)
   allan_target_warnings(allan_cli)
   allan_target_sanitizers(allan_cli)
-  install(TARGETS allan_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  if(ALLAN_INSTALL)
+    install(TARGETS allan_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+    configure_file(docs/allan.1 "${PROJECT_BINARY_DIR}/allan.1" @ONLY)  # the version from project()
+    install(FILES "${PROJECT_BINARY_DIR}/allan.1" DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+  endif()
 
   # `cmake --workflow --preset demo`: the main job on the bundled data, printed while it builds.
   if(PROJECT_IS_TOP_LEVEL)
@@ -86,19 +119,64 @@ if(ALLAN_BUILD_CLI)
   endif()
 endif()
 
-# --- install and package config -------------------------------------------------------------------
-install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS allan allan_io EXPORT allanTargets
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-set(ALLAN_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/allan)
-install(EXPORT allanTargets NAMESPACE allan:: DESTINATION ${ALLAN_CMAKE_DIR})
-configure_package_config_file(cmake/allanConfig.cmake.in "${PROJECT_BINARY_DIR}/allanConfig.cmake"
-                              INSTALL_DESTINATION ${ALLAN_CMAKE_DIR})
-write_basic_package_version_file("${PROJECT_BINARY_DIR}/allanConfigVersion.cmake"
-                                 COMPATIBILITY SameMajorVersion ARCH_INDEPENDENT)
-install(FILES "${PROJECT_BINARY_DIR}/allanConfig.cmake" "${PROJECT_BINARY_DIR}/allanConfigVersion.cmake"
-        DESTINATION ${ALLAN_CMAKE_DIR})
+# --- install, package config, pkg-config --------------------------------------------------------
+# Two export sets, so that a project using only allan::allan needs none of allan::io's dependencies
+# (cmake/allanConfig.cmake.in loads allanIoTargets.cmake only when zlib and GeographicLib are found).
+if(ALLAN_INSTALL)
+  install(DIRECTORY include/ "${ALLAN_GENERATED_INCLUDE_DIR}/" DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(TARGETS allan EXPORT allanTargets)
+  install(TARGETS allan_io EXPORT allanIoTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  set(ALLAN_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/allan)
+  install(EXPORT allanTargets NAMESPACE allan:: DESTINATION ${ALLAN_CMAKE_DIR})
+  install(EXPORT allanIoTargets NAMESPACE allan:: DESTINATION ${ALLAN_CMAKE_DIR})
+  configure_package_config_file(cmake/allanConfig.cmake.in "${PROJECT_BINARY_DIR}/allanConfig.cmake"
+                                INSTALL_DESTINATION ${ALLAN_CMAKE_DIR})
+  # Not ARCH_INDEPENDENT: liballan_io is compiled for one architecture. Before 1.0 only the same minor
+  # version is compatible (0.2 may break 0.1's interface).
+  if(PROJECT_VERSION_MAJOR EQUAL 0)
+    set(allan_compatibility SameMinorVersion)
+  else()
+    set(allan_compatibility SameMajorVersion)
+  endif()
+  write_basic_package_version_file("${PROJECT_BINARY_DIR}/allanConfigVersion.cmake"
+                                   COMPATIBILITY ${allan_compatibility})
+  install(FILES "${PROJECT_BINARY_DIR}/allanConfig.cmake" "${PROJECT_BINARY_DIR}/allanConfigVersion.cmake"
+                cmake/FindGeographicLib.cmake
+          DESTINATION ${ALLAN_CMAKE_DIR})
+
+  # allan.pc: paths relative to the file's own folder (${pcfiledir}), so the tree stays relocatable.
+  if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}" OR IS_ABSOLUTE "${CMAKE_INSTALL_INCLUDEDIR}")
+    set(ALLAN_PC_PREFIX "${CMAKE_INSTALL_PREFIX}")
+    set(ALLAN_PC_LIBDIR "${CMAKE_INSTALL_FULL_LIBDIR}")
+    set(ALLAN_PC_INCLUDEDIR "${CMAKE_INSTALL_FULL_INCLUDEDIR}")
+  else()
+    file(RELATIVE_PATH pc_up "/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/")
+    string(REGEX REPLACE "/$" "" pc_up "${pc_up}")
+    set(ALLAN_PC_PREFIX "\${pcfiledir}/${pc_up}")
+    set(ALLAN_PC_LIBDIR "\${prefix}/${CMAKE_INSTALL_LIBDIR}")
+    set(ALLAN_PC_INCLUDEDIR "\${prefix}/${CMAKE_INSTALL_INCLUDEDIR}")
+  endif()
+  # A static liballan_io needs zlib and GeographicLib on every link line; a shared one only on its own.
+  if(allan_io_type STREQUAL "STATIC_LIBRARY")
+    set(ALLAN_PC_REQUIRES "eigen3 >= 3.4, zlib, geographiclib")
+    set(ALLAN_PC_REQUIRES_PRIVATE "")
+    set(ALLAN_PC_CFLAGS " -DALLAN_IO_STATIC_DEFINE")
+  else()
+    set(ALLAN_PC_REQUIRES "eigen3 >= 3.4")
+    set(ALLAN_PC_REQUIRES_PRIVATE "zlib, geographiclib")
+    set(ALLAN_PC_CFLAGS "")
+  endif()
+  configure_file(cmake/allan.pc.in "${PROJECT_BINARY_DIR}/allan.pc" @ONLY)
+  install(FILES "${PROJECT_BINARY_DIR}/allan.pc" DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+endif()
+
+# --- packages: cpack -G DEB / -G TGZ from the build folder (the `package` workflow preset) ----------
+if(PROJECT_IS_TOP_LEVEL AND ALLAN_INSTALL)
+  include(cmake/allan_cpack.cmake)
+endif()
 
 # --- tests, benchmarks, examples: only when allan is the top-level project -----------------------
 if(PROJECT_IS_TOP_LEVEL)

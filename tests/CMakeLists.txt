@@ -38,8 +38,7 @@ allan_add_test(pbo_pos_test)
 allan_add_test(gsi_coordinates_test)
 allan_add_test(gnss_errors_test)
 # The geodesy tests compare with GeographicLib's LocalCartesian directly.
-target_link_libraries(gnss_errors_test PRIVATE ${GeographicLib_LIBRARIES})
-target_include_directories(gnss_errors_test PRIVATE ${GeographicLib_INCLUDE_DIRS})
+target_link_libraries(gnss_errors_test PRIVATE GeographicLib::GeographicLib)
 allan_add_test(solution_reader_test)
 allan_add_test(fit_test)
 allan_add_test(fit_check_test)
@@ -159,6 +158,7 @@ if(ALLAN_INSTALL)
                      -DALLAN_BINARY_DIR=${PROJECT_BINARY_DIR}
                      -DALLAN_SCRATCH_DIR=${CMAKE_CURRENT_BINARY_DIR}/deb_scratch
                      -DALLAN_VERSION=${PROJECT_VERSION}
+                     -DALLAN_CPACK=${CMAKE_CPACK_COMMAND}
                      -DALLAN_DPKG_DEB=${ALLAN_DPKG_DEB}
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_deb_test.cmake)
     set_tests_properties(package_deb PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)

@@ -30,3 +30,4 @@
 #include <allan/time_error.hpp>
 #include <allan/total.hpp>
 #include <allan/variance.hpp>
+#include <allan/version.hpp>

@@ -4,6 +4,7 @@
 
 #include <allan/error.hpp>
 #include <allan/parallel.hpp>
+#include <allan/version.hpp>
 
 #include <CLI/CLI.hpp>
 
@@ -75,6 +76,7 @@ void add_threads_option(CLI::App& app, unsigned& threads) {
 int main(int argc, char** argv) {
     CLI::App app{"allan: Allan-variance analysis of GNSS positioning errors and other error series"};
     app.require_subcommand(1);
+    app.set_version_flag("--version", std::string("allan ") + allan::version(), "print the version and exit");
     app.fallthrough();  // the subcommands made below pass --threads on to the app
     allan::cli::add_analyze_command(app);
     allan::cli::add_dev_command(app);
@@ -101,6 +103,8 @@ int main(int argc, char** argv) {
     } catch (const CLI::CallForHelp& e) {
         return app.exit(e);
     } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {  // "allan 0.1.0" on stdout, exit status 0
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
         std::cerr << "allan: " << e.what() << " (see allan --help)\n";

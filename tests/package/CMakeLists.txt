@@ -3,6 +3,14 @@ cmake_minimum_required(VERSION 3.20)
 project(allan_package_consumer LANGUAGES CXX)
 
 find_package(allan 0.1 REQUIRED)
+if(NOT TARGET allan::io)
+  message(FATAL_ERROR "find_package(allan) found zlib and GeographicLib here, yet gave no allan::io")
+endif()
+# The config version file must say the version the test expects (the source tree's project(VERSION)).
+if(DEFINED ALLAN_EXPECTED_VERSION AND NOT allan_VERSION STREQUAL ALLAN_EXPECTED_VERSION)
+  message(FATAL_ERROR "allanConfigVersion.cmake says ${allan_VERSION}, the sources ${ALLAN_EXPECTED_VERSION}")
+endif()
 
 add_executable(consumer consumer.cpp)
 target_link_libraries(consumer PRIVATE allan::allan allan::io)
+target_compile_definitions(consumer PRIVATE ALLAN_PACKAGE_VERSION="${allan_VERSION}")

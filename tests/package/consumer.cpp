@@ -1,17 +1,24 @@
 // The consumer contract of DESIGN §5, compiled against the installed headers and library.
 // Usage: consumer PHASE.DAT — prints OADEV of PHASE.DAT at m = 1 and exits 0 if it is Stable32's 0.29223,
-// the installed Kalman export gives Φ = e^{−dt/Tc} for a GM term, and the installed SVG writer writes a plot.
+// the installed Kalman export gives Φ = e^{−dt/Tc} for a GM term, the installed SVG writer writes a plot, and
+// allan::version() is the package's version (ALLAN_PACKAGE_VERSION, from allanConfigVersion.cmake).
 
 #include <allan/allan.hpp>
 #include <allan/io/text_series.hpp>
 #include <allan/report/svg_plot.hpp>
+#include <allan/version.hpp>
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <string>
 
 int main(int argc, char** argv) {
     if (argc != 2) return 2;
+    if (std::strcmp(allan::version(), ALLAN_PACKAGE_VERSION) != 0) {
+        std::printf("allan::version() is %s, the package %s\n", allan::version(), ALLAN_PACKAGE_VERSION);
+        return 1;
+    }
     Eigen::VectorXd y = Eigen::VectorXd::Ones(16);
     allan::Curve c = allan::overlapping_avar(y, /*tau0 [s]*/ 1.0, allan::TauGrid::octave());
     for (const allan::CurvePoint& p : c) {

@@ -11,6 +11,7 @@ endif()
 foreach(allan_compiler IN LISTS allan_strict_compilers)
   get_filename_component(allan_compiler_name ${allan_compiler} NAME)
   add_test(NAME strict_headers_${allan_compiler_name}
-           COMMAND ${allan_compiler} ${allan_strict_flags} -I${PROJECT_SOURCE_DIR}/include -isystem ${allan_eigen_include}
+           COMMAND ${allan_compiler} ${allan_strict_flags} -I${PROJECT_SOURCE_DIR}/include -I${ALLAN_GENERATED_INCLUDE_DIR}
+                   -isystem ${allan_eigen_include}
                    ${CMAKE_CURRENT_SOURCE_DIR}/strict_consumer.cpp)
 endforeach()
