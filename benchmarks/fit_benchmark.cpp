@@ -1,4 +1,4 @@
-// OADEV plus the automatic fit of one day at 1 Hz (the paper's up-axis model): issue 6 asks under 1 s, issue 13 0.5 s.
+// OADEV plus the automatic fit of one day at 1 Hz (the paper's up-axis model): the goal is 0.5 s or less.
 // Reproduce: cmake --workflow --preset bench && build/bench/benchmarks/fit_benchmark
 // The bootstrap's thread scaling: build/bench/benchmarks/fit_benchmark --benchmark_filter=Bootstrap
 
@@ -27,7 +27,7 @@ void BM_OadevAndAutoFitOfOneDay(benchmark::State& state) {
     oadev_and_auto_fit(state, "white(N=3.9e-3) + gm(tc=175.4, sigma=9.1e-3) + gm(tc=1240, sigma=9.3e-3)", 86400);
 }
 
-// Issue 13's Selective-Availability-like case: gm2(30 m, 0.012 rad/s) + white 0.3 m, 22 000 s at 1 Hz; the curve
+// A Selective-Availability-like case: gm2(30 m, 0.012 rad/s) + white 0.3 m, 22 000 s at 1 Hz; the curve
 // rises faster than +1/2, so the automatic fit also tries the second-order GM.
 void BM_OadevAndAutoFitSecondOrderGaussMarkov(benchmark::State& state) {
     oadev_and_auto_fit(state, "gm2(sigma=30, w0=0.012) + white(N=0.3)", 22000);

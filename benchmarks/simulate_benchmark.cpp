@@ -1,4 +1,4 @@
-// Speed of the simulator: white + random walk + Gauss–Markov + flicker, the 1e7-sample case; the
+// Speed of the simulator: white + random walk + Gauss–Markov + flicker, 1e7 samples; the
 // normal deviates alone; a bootstrap's replicas of a flicker term with and without a shared cache; the
 // inverse FFT at the sizes fft_size() chooses among; and simulate's text, shortest vs 17 digits, and
 // format_g17 vs std::to_chars for the 17 digits.

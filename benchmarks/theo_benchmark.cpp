@@ -1,4 +1,4 @@
-// Thêo1, ThêoBR and ThêoH (theo.hpp): the octave grid at N = 1e5, the goal of issue 15 (<= 1 s), on the
+// Thêo1, ThêoBR and ThêoH (theo.hpp): the octave grid at N = 1e5, whose goal is 1 s or less, on the
 // four power-law phase noises, whose red types need the direct sum at their small m.
 // Reproduce: cmake --workflow --preset bench && build/bench/benchmarks/theo_benchmark
 

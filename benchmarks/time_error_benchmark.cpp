@@ -1,5 +1,5 @@
-// MTIE and TIE rms (time_error.hpp) on the decade grid of 1e6 phase points, the goal of issue 15 for MTIE
-// (<= 0.2 s); MTIE costs O(N) per m whatever m (sliding extremes), so the figure is about 20 passes.
+// MTIE and TIE rms (time_error.hpp) on the decade grid of 1e6 phase points (the goal for MTIE:
+// 0.2 s or less); MTIE costs O(N) per m whatever m (sliding extremes), so the figure is about 20 passes.
 // Reproduce: cmake --workflow --preset bench && build/bench/benchmarks/time_error_benchmark
 
 #include <allan/time_error.hpp>

@@ -35,7 +35,8 @@ void run(benchmark::State& state, Kernel kernel, Eigen::Index length = 0) {
     state.SetItemsProcessed(state.iterations() * y.size());
 }
 
-// The kernels alone (no noise identification or intervals), as issue 2 specifies the target.
+// The kernels alone (no noise identification or intervals), as the speed goal is stated: at least 10× a
+// vectorised numpy implementation of the same method, about 0.15 s or less at N = 1e7.
 const allan::IntervalOptions kNone = allan::IntervalOptions::none();
 
 void BM_OverlappingAvarOctave(benchmark::State& state) {
@@ -90,7 +91,7 @@ void BM_OverlappingAvarOctavePhaseWithIntervals(benchmark::State& state) {
 }
 
 // The default call without intervals on one SIMD path (range 1: portable, avx2, avx512) and thread count
-// (range 2): the dispatch and thread scaling of issue 16. A path the machine lacks is reported as skipped.
+// (range 2): the dispatch and the thread scaling. A path the machine lacks is reported as skipped.
 void BM_OverlappingAvarOctavePath(benchmark::State& state) {
     const auto path = static_cast<allan::SimdPath>(state.range(1));
     const std::vector<allan::SimdPath> paths = allan::available_simd_paths();

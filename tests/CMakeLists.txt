@@ -52,7 +52,7 @@ allan_add_test(resolution_test)
 allan_add_test(theo_test)
 allan_add_test(time_error_test)
 allan_add_test(online_allan_test)
-# The SIMD dispatch (simd.hpp) and the threaded kernels: every path, 1 to 8 threads (issue 16).
+# The SIMD dispatch (simd.hpp) and the threaded kernels: every path, 1 to 8 threads.
 allan_add_test(simd_test)
 
 # The Stable32 and closed-form suites again on each dispatch path the configuring machine runs, on three
@@ -91,24 +91,24 @@ if(ALLAN_BUILD_CLI)
     add_dependencies(${name} allan_cli)
   endfunction()
   allan_add_cli_test(cli_test nlohmann_json::nlohmann_json)
-  # issue 14: a corpus of bad inputs, each refused in one line with every input file left as it was.
+  # A corpus of bad inputs, each refused in one line with every input file left as it was.
   allan_add_cli_test(cli_bad_input_test ZLIB::ZLIB)
   # allan analyze end to end on the bundled MADOCA files, its JSON, table and plots.
   allan_add_cli_test(cli_analyze_test nlohmann_json::nlohmann_json EXPAT::EXPAT)
   # The command's outputs (src/cli/output_file.hpp), compiled in: they never harm an input.
   allan_add_test(output_file_test ${PROJECT_SOURCE_DIR}/src/cli/output_file.cpp)
   target_include_directories(output_file_test PRIVATE "${PROJECT_SOURCE_DIR}/src/cli")
-  # Time windows, resolution and never harming an input, end to end (issue 14, items 5-7).
+  # Time windows, resolution and never harming an input, end to end.
   allan_add_cli_test(cli_windows_test nlohmann_json::nlohmann_json)
   # The commands' gap options (tolerant by default, --gaps strict, --min-valid, --fill linear).
   allan_add_cli_test(cli_gaps_test nlohmann_json::nlohmann_json)
   # The grid and statistic options: --taus in seconds, skipped m, --alpha per tau, --stat, bias correction.
   allan_add_cli_test(cli_taus_test nlohmann_json::nlohmann_json)
-  # allan dev --stream (issue 16, item 6): the in-memory curve, read in blocks.
+  # allan dev --stream: the in-memory curve, read in blocks.
   allan_add_cli_test(cli_stream_test nlohmann_json::nlohmann_json)
   # Binary input (.f64, .f32, .npy, --format) and simulate's binary outputs, against text of the same values.
   allan_add_cli_test(cli_binary_test nlohmann_json::nlohmann_json)
-  # The global --threads option: byte-identical outputs for any count, bad counts refused (issue 16).
+  # The global --threads option: byte-identical outputs for any count, bad counts refused.
   allan_add_cli_test(cli_threads_test)
   add_subdirectory(cli)
 endif()
@@ -182,3 +182,9 @@ add_test(NAME package_subproject
                  -DALLAN_VERSION=${PROJECT_VERSION}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/subproject/run_subproject_test.cmake)
 set_tests_properties(package_subproject PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+
+# Every citation in the sources and documents resolves inside the repository: no old design or style
+# document names, no machine paths, and each "docs/design.md §N" names a heading of docs/design.md.
+add_test(NAME docs_references
+         COMMAND ${CMAKE_COMMAND} -DALLAN_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_references.cmake)

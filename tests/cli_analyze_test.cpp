@@ -146,7 +146,8 @@ TEST_F(AnalyzeSpp, EveryAxisHasAVerdictOfItsPoints) {
 }
 
 TEST_F(AnalyzeSpp, PointsAreThoseOfAllanDev) {
-    // DESIGN §4: the points of `analyze` are `allan dev`'s, field for field, on the same grid.
+    // The README's `allan analyze` JSON (kept by docs/design.md §4): the points of `analyze` are `allan dev`'s,
+    // field for field, on the same grid.
     ASSERT_EQ(result_->status, 0) << result_->err;
     const CommandResult dev = run_allan("dev --input " + kSpp + " --taus per-decade:10 --json");
     ASSERT_EQ(dev.status, 0) << dev.err;
@@ -310,7 +311,7 @@ std::string enu_table(const std::string& name, Eigen::Index epochs, const std::f
 }
 
 TEST(AnalyzeCli, ShortGapsGiveAFilledPsdAndExitZero) {
-    // The Garmin log: 3 epochs missing every 900 of 22 000 (0.4 %). Each axis's PSD uses segments of
+    // A Garmin log's gap pattern: 3 epochs missing every 900 of 22 000 (0.4 %). Each axis's PSD uses segments of
     // 4096 (largest power of two <= 22000/4) at stride 2048: 9 of them cover [0, 20480), each holding 4 or 5
     // gaps of 3 (<= 40, 1 % of a segment), all filled; the filled count is the missing epochs in that span.
     const auto missing = [](Eigen::Index i) { return i % 900 >= 450 && i % 900 < 453; };

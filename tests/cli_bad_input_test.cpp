@@ -1,9 +1,9 @@
-// A corpus of bad inputs run through the command (issue 14, item 9): each must fail with a non-zero status,
+// A corpus of bad inputs run through the command: each must fail with a non-zero status,
 // exactly one line on stderr that says what is wrong (a fragment of it is given), nothing on stdout, and
 // leave every input file byte for byte as it was.
 //
-// Cases with `awaits` set test issue-14 items built by other changes (never harm an input, psd of too short
-// a series, forced formats, reference points): they fail where that work is missing.
+// Cases with `awaits` set name the check of the command they exercise (never harm an input, psd of too
+// short a series, forced formats, reference points), printed with the case.
 
 #include "support/command.hpp"
 #include "support/reference.hpp"
@@ -30,7 +30,7 @@ struct BadInput {
     std::string args;      // shell words; {x} is the scratch file x of `files`, {phase} and {pos} bundled data
     std::vector<std::pair<std::string, std::string>> files;  // scratch files made first (x.gz: gzip'd)
     std::string fragment;  // part of the one stderr line; {x} as in args
-    const char* awaits = nullptr;  // the issue-14 item whose work the case waits for (other changes)
+    const char* awaits = nullptr;  // the check of the command the case exercises, printed with it
 };
 
 const std::string kSpp = "white(N=1)";
@@ -117,7 +117,7 @@ std::vector<BadInput> corpus() {
         {"errors_ref_ecef_not_a_number", "errors --input " + pos + " --ref-ecef 1,2,x", none, "--ref-ecef"},
         {"errors_unknown_format", "errors --input " + pos + " --format gpx", none, "gpx"},
 
-        // --- item 8: numbers ---
+        // --- numbers ---
         {"decimal_comma_one_column", "dev --input {dc}", {{"dc", "1,288185\n1,301002\n1,296433\n"}},
          "{dc}:1:1: '1,288185': decimal comma? use --decimal-comma"},
         {"decimal_comma_semicolon_columns", "dev --input {dc} --column 2", {{"dc", "1,2;3,4\n5,6;7,8\n"}},
@@ -151,7 +151,7 @@ std::vector<BadInput> corpus() {
          "the series is constant (every value is 2)"},
         {"denormal_series_fit", "fit --input {tiny}", {{"tiny", "0\n1e-310\n0\n1e-310\n0\n1e-310\n0\n1e-310\n"}}, "rescale"},
 
-        // --- item 8: integer options, checked before use ---
+        // --- integer options, checked before use ---
         {"simulate_n_beyond_memory", "simulate --model '" + kSpp + "' --tau0 1 --n 1000000000000 --seed 1", none,
          "--n 1000000000000: the series would need about"},
         {"simulate_negative_n", "simulate --model '" + kSpp + "' --tau0 1 --n -5 --seed 1", none, "--n (the sample count) must be at least 1, got -5"},
@@ -170,21 +170,21 @@ std::vector<BadInput> corpus() {
         {"bootstrap_beyond_int", "fit --input " + phase + " --bootstrap 99999999999", none, "--bootstrap"},
         {"fit_negative_seed", "fit --input " + phase + " --seed -1", none, "--seed"},
 
-        // --- other items of issue 14 ---
-        {"errors_output_is_input", "errors --input {p} --output {p}", {{"p", "@pos"}}, "{p}", "item 7 (never harm an input)"},
+        // --- never harm an input, too short a series, forced formats, reference points ---
+        {"errors_output_is_input", "errors --input {p} --output {p}", {{"p", "@pos"}}, "{p}", "never harm an input"},
         {"errors_output_is_input_by_symlink", "errors --input {p} --output {link}", {{"p", "@pos"}, {"link", "@symlink p"}}, "--output",
-         "item 7 (never harm an input)"},
-        {"analyze_plot_is_input", "analyze --input {p} --plot {p}", {{"p", "@pos"}}, "--plot", "item 7 (never harm an input)"},
-        {"analyze_psd_plot_is_input", "analyze --input {p} --psd-plot {p}", {{"p", "@pos"}}, "--psd-plot", "item 7 (never harm an input)"},
+         "never harm an input"},
+        {"analyze_plot_is_input", "analyze --input {p} --plot {p}", {{"p", "@pos"}}, "--plot", "never harm an input"},
+        {"analyze_psd_plot_is_input", "analyze --input {p} --psd-plot {p}", {{"p", "@pos"}}, "--psd-plot", "never harm an input"},
         {"analyze_plot_is_psd_plot", "analyze --input {p} --plot {x.svg} --psd-plot {x.svg}", {{"p", "@pos"}}, "--psd-plot",
-         "item 7 (never harm an input)"},
-        {"psd_of_3_samples", "psd --input {three}", {{"three", "1\n2\n4\n"}}, "samples", "item 8 (psd of too short a series)"},
+         "never harm an input"},
+        {"psd_of_3_samples", "psd --input {three}", {{"three", "1\n2\n4\n"}}, "samples", "psd of too short a series"},
         {"rtklib_xyz_on_latitude_header", "errors --input {llh} --format rtklib-xyz", {{"llh", llh_pos()}}, "lat",
-         "item 8 (a forced RTKLIB format whose header contradicts it)"},
+         "a forced RTKLIB format whose header contradicts it"},
         {"ref_ecef_at_the_centre", "errors --input " + pos + " --ref-ecef 0,0,0", none, "--ref-ecef",
-         "item 8 (a reference point far below the surface)"},
+         "a reference point far below the surface"},
         {"ref_200_km_below", "errors --input " + pos + " --ref 40.08,-105.2,-200000", none, "--ref",
-         "item 8 (a reference point far below the surface)"},
+         "a reference point far below the surface"},
     };
 }
 
@@ -217,7 +217,7 @@ class BadInputCorpus : public testing::TestWithParam<BadInput> {};
 
 TEST_P(BadInputCorpus, FailsWithOneLineAndLeavesEveryInputAlone) {
     const BadInput& c = GetParam();
-    if (c.awaits) std::printf("(awaits issue 14 %s)\n", c.awaits);
+    if (c.awaits) std::printf("(checks: %s)\n", c.awaits);
     std::map<std::string, std::string> paths = {{"{phase}", data_path("stable32/PHASE.DAT")},
                                                 {"{pos}", data_path("gnss/rtklib_demo1_out.pos")},
                                                 {"{x.svg}", scratch_path(std::string(c.name) + "_x.svg")}};
@@ -261,7 +261,7 @@ TEST(BadInputCorpus, HasAtLeastSixtyCasesWithUniqueNames) {
     for (const BadInput& c : all) EXPECT_EQ(seen[c.name]++, 0) << c.name;
 }
 
-// Not failures, but item 8 too: the ENU table has no geodetic reference line of NaNs, and --help says
+// Not failures, but about numbers too: the ENU table has no geodetic reference line of NaNs, and --help says
 // how columns are counted.
 TEST(Issue14Numbers, EnuTableWithoutABasePrintsNoNanReference) {
     std::string text = demo_pos();

@@ -23,7 +23,7 @@ namespace {
 
 using namespace allan::test;
 
-// A white series of 22 000 samples with 3 missing every 900 (the Garmin log of issue 14), as a text file
+// A white series of 22 000 samples with 3 missing every 900 (a Garmin log's gap pattern), as a text file
 // with "nan" for the missing ones; returns the series with NaN.
 Eigen::VectorXd write_gapped_series(const std::string& path) {
     Eigen::VectorXd y = gaussian_white(22000, 17, 0.01);

@@ -1,4 +1,4 @@
-// `allan dev --stream` (issue 16, item 6): the same points as `allan dev` on the same file for every
+// `allan dev --stream`: the same points as `allan dev` on the same file for every
 // m <= 4096 (text, standard input, raw .f64 and .f32, mapped in windows or piped), the same table layout,
 // and one-line failures on bad input.
 

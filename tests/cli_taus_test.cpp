@@ -1,4 +1,4 @@
-// The command's grid and statistic options (issue 15, item 4; issue 12 on the command): --taus in seconds,
+// The command's grid and statistic options: --taus in seconds,
 // listed m out of range skipped (or refused with --strict-taus), --alpha per τ, --stat in any case and the
 // help that lists them, one word for the identification method, --no-bias-correction, the long-τ and
 // time-error statistics as dev prints them, and analyze --stat. Checked against Stable32, closed forms and
@@ -469,7 +469,7 @@ TEST(CliTaus, AnalyzeRefusesAStatisticWithoutModelCurvesAndSkipsLikeDev) {
     }
 }
 
-// issue 16, item 7: --taus all says how long it would take and refuses above a minute unless --force.
+// --taus all says how long it would take and refuses above a minute unless --force.
 // 2e6 samples of oadev are N²/4 = 1e12 terms, hours on any machine; 3e4 samples of mtotdev, O(N³), too.
 TEST(CliTaus, AllTausEstimatesItsCostAndRefusesALongRunUnlessForced) {
     const std::string big = write_series("all_taus_big.txt", gaussian_white(2000000, 3));

@@ -166,7 +166,7 @@ TEST(CliModel, DiscreteFlickerIsTheSimulatorsProcess) {
 }
 
 TEST(CliModel, DiscreteRandomWalkAtTheSampleInterval) {
-    // Sampled random walk: AVAR = K²τ0(2m² + 1)/(6m) (DESIGN §3); at m = 1, K²τ0/2 rather than K²τ0/3.
+    // Sampled random walk: AVAR = K²τ0(2m² + 1)/(6m) (docs/design.md §3); at m = 1, K²τ0/2 rather than K²τ0/3.
     const CommandResult r = run_allan("model --model 'rw(K=0.3)' --tau0 2 --discrete --taus 1 --json");
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_REL_NEAR(nlohmann::json::parse(r.out).at("points")[0].at("avar").get<double>(), 0.09 * 2 * 3 / 6, 1e-12);
@@ -357,7 +357,7 @@ TEST(CliFit, AutoOnASolutionFileFitsEachAxis) {
 
 // The verdict of a fit's JSON recomputed from its points (dev, model_dev, edf) with the textbook formulas:
 // the 95 % interval dev·√(ν/χ²_ν(0.975)) … dev·√(ν/χ²_ν(0.025)) (NIST SP 1065 eq. 45) and the residual
-// (ln(dev²/model_dev²) − ψ(ν/2) + ln(ν/2))/√ψ′(ν/2) of the log-domain objective (issue 13). Points with
+// (ln(dev²/model_dev²) − ψ(ν/2) + ln(ν/2))/√ψ′(ν/2) of the log-domain objective. Points with
 // fewer than 3 EDF, which the fit leaves out (FitOptions::min_edf), are listed but not judged.
 void expect_verdict_of_its_points(const nlohmann::json& fit) {
     const auto& v = fit.at("verdict");
@@ -543,7 +543,7 @@ TEST(CliErrors, RtklibBaselineJsonAboutTheMean) {
 
 TEST(CliErrors, PppAboutTheMeanOfItsFixedEpochs) {
     // MALIB PPP-AR: the mean of its 2836 Q = 1 epochs is 36.0687420437 N, 140.1283468910 E, 112.6029 m
-    // (data manifest, 1e-10° = 0.01 mm, 0.1 mm in h). About that point, the Q = 1 errors average to zero.
+    // (computed from the file beforehand, 1e-10° = 0.01 mm, 0.1 mm in h). About that point, the Q = 1 errors average to zero.
     const CommandResult r = run_allan("errors --input " + madoca("MALIB_OSS_data_obsnav_240822-1100.pp.pos") +
                                       " --ref 36.0687420437,140.1283468910,112.6029 --quality 1 --json");
     ASSERT_EQ(r.status, 0) << r.err;
@@ -565,7 +565,7 @@ TEST(CliErrors, NmeaAboutTheGsiDailyCoordinates) {
     const auto j = nlohmann::json::parse(r.out);
     EXPECT_EQ(j.at("format"), "nmea");
     EXPECT_NEAR(j.at("reference").at("lat").get<double>(), 36.103633693, 1e-12);
-    EXPECT_NEAR(j.at("reference").at("h").get<double>(), 69.750035, 1e-6);  // the manifest prints 6 decimals
+    EXPECT_NEAR(j.at("reference").at("h").get<double>(), 69.750035, 1e-6);  // GSI's F3 file prints 6 decimals
     EXPECT_EQ(j.at("epochs"), 3580);
     const auto& st = j.at("statistics");
     EXPECT_LT(std::abs(st.at("e").at("mean").get<double>()), 0.2);

@@ -1,4 +1,4 @@
-// The global `--threads N` option (issue 16, item 3): before or after the subcommand, it changes no byte of
+// The global `--threads N` option: before or after the subcommand, it changes no byte of
 // any output (the bootstrap and predictive-check replicas keep their seeds and slots, parallel.hpp), and a
 // bad count is refused in one line.
 

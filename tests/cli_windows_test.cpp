@@ -1,5 +1,5 @@
 // allan --skip/--duration, resolution reports and outputs that never harm an input, run as a user runs
-// them (issue 14, items 5-7). A window is checked against the same command on a file cut by hand; the
+// them. A window is checked against the same command on a file cut by hand; the
 // convergence note's suggested skip against the closed form of the simulated convergence; resolution
 // against the step the test rounded to; the refusals against the input's bytes, which must not change.
 
@@ -276,7 +276,7 @@ TEST(CliResolution, ATextColumnRoundedToItsStep) {
 }
 
 TEST(CliResolution, AnRtkHeightInStepsOfADecimetre) {
-    // issue 14: heights in steps of 0.1 m, most epochs at one value; the horizontal continuous.
+    // Heights in steps of 0.1 m, most epochs at one value; the horizontal continuous.
     Eigen::VectorXd u = rounded(gaussian_white(1200, 61, 0.04), 0.1);
     const std::string file = ScratchFolder::path("rtk_height.pos");
     write_rtklib_enu(file, gaussian_white(1200, 62, 0.005), gaussian_white(1200, 63, 0.005), u);

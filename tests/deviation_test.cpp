@@ -355,7 +355,7 @@ std::map<std::pair<Statistic, std::int64_t>, double> white_fm_coverage(const std
 constexpr int kRuns = 2000;
 
 TEST(Coverage, IntervalsCoverTheTrueDeviationAtTheirConfidence) {
-    // The bound: 68.3 % ± 5 % (4 binomial standard errors of 2000 runs are 4.2 %). The overlapping
+    // The bound asked of the intervals: 68.3 % ± 5 % (4 binomial standard errors of 2000 runs are 4.2 %). The overlapping
     // estimators sit at the top of it at m = 8 (72 % for OHDEV): Greenhall's EDF is conservative there.
     const std::vector<Statistic> stats = {Statistic::adev,  Statistic::oadev, Statistic::mdev,
                                           Statistic::hdev,  Statistic::ohdev, Statistic::totdev};

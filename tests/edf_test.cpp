@@ -52,7 +52,7 @@ double stable32_edf(Stat stat, int alpha, std::int64_t m, std::int64_t n_phase) 
     return 0.0;
 }
 
-// N_x of an input file: a phase file's line count, a frequency file's plus one (DESIGN §2).
+// N_x of an input file: a phase file's line count, a frequency file's plus one (docs/design.md §2).
 std::int64_t phase_points(const std::string& input, bool frequency) {
     const auto n = static_cast<std::int64_t>(load_series(input).size());
     return frequency ? n + 1 : n;
@@ -216,7 +216,7 @@ struct Shape {
     bool modified;
 };
 
-// Number of terms of each estimator from N_x phase points (DESIGN §2: n of Stable32's "#").
+// Number of terms of each estimator from N_x phase points (docs/design.md §2: n of Stable32's "#").
 std::int64_t terms(const Shape& s, std::int64_t m, std::int64_t n_phase) {
     if (s.modified) return n_phase - 3 * m + 1;
     if (s.overlapping) return n_phase - s.d * m;

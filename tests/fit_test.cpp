@@ -302,7 +302,7 @@ TEST(Fit, LogResidualCostsTooHighAndTooLowAlike) {
 constexpr int kImuSeeds = 24;
 
 TEST(Fit, ImuLikeWhiteGaussMarkovRandomWalkAt100Hz) {
-    // Issue 13: white N = 0.01 + GM(20 s, 0.002) + RW K = 2e-4 at 100 Hz for one hour. No GM outside
+    // White N = 0.01 + GM(20 s, 0.002) + RW K = 2e-4 at 100 Hz for one hour. No GM outside
     // [2τ0, span]; the model within ×1.3 of the data up to span/20 and ×2 up to span/5, in every seed. The
     // three terms are found in about half the seeds (19 and 20 of 40, seeds 501–540, with and without the FM
     // floor of noise_id.hpp): 24 seeds, and the binomial bound P(found <= 7 | 24, 1/2) = 0.03.
@@ -343,7 +343,7 @@ TEST(Fit, ImuLikeWhiteGaussMarkovRandomWalkAt100Hz) {
 }
 
 TEST(Fit, SelectiveAvailabilityLikeSecondOrderGaussMarkov) {
-    // Issue 13: gm2(σ = 30 m, ω₀ = 0.012 rad/s) + white 0.3 m, 22 000 s at 1 Hz, 8 seeds: the auto model within
+    // gm2(σ = 30 m, ω₀ = 0.012 rad/s) + white 0.3 m, 22 000 s at 1 Hz, 8 seeds: the auto model within
     // ×1.5 of the data at every octave τ <= span/20 and ×2 up to span/5; gm2 chosen in at least 6 of 8, with
     // σ within 20 % and ω₀ within 30 %.
     const Model truth = allan::parse_model("gm2(sigma=30, w0=0.012) + white(N=0.3)");
@@ -409,7 +409,7 @@ TEST(Fit, CorrelationTimesStayInsideTheIdentifiableRange) {
 }
 
 TEST(Fit, AutoOnTheBundledRealFilesStaysWithinTwiceTheData) {
-    // Issue 13: on every real file in examples/data, per axis, the auto model within ×2 of the data up to span/5.
+    // On every real file in examples/data, per axis, the auto model within ×2 of the data up to span/5.
     for (const char* file : {"madoca_malib_tsukuba_2024/MALIB_OSS_data_obsnav_240822-1100.pp.pos",
                              "madoca_malib_tsukuba_2024/MALIB_OSS_data_obsnav_240822-1100.pp.spp.pos", "rtklib_demo1/out.pos"}) {
         const allan::io::ErrorSeries s =
@@ -425,7 +425,7 @@ TEST(Fit, AutoOnTheBundledRealFilesStaysWithinTwiceTheData) {
 }
 
 TEST(Fit, EveryOfferedStatisticIsFittedWithItsOwnModelCurve) {
-    // Issue 13: white N = 1 came back as 0.82 from an MDEV curve and rw K = 0.01 as 0.0075 from an HDEV curve,
+    // White N = 1 once came back as 0.82 from an MDEV curve and rw K = 0.01 as 0.0075 from an HDEV curve,
     // because the fit used the Allan variance for every statistic. Simulate, fit the statistic's own curve,
     // recover: each estimate within 3 bootstrap sd (honest by construction) of the truth, in every statistic.
     const Model truth = allan::parse_model("white(N=1) + rw(K=0.01)");
@@ -481,7 +481,7 @@ TEST(Fit, BadInputThrows) {
     EXPECT_THROW(allan::fit(few, kUpAxis, o), allan::invalid_argument);
 }
 
-// Fitting is scale invariant (issue 14): the same series in another unit (×k) gives the same structure,
+// Fitting is scale invariant: the same series in another unit (×k) gives the same structure,
 // the same correlation times and amplitudes ×k, to 1e-9, even at k = 1e±100 (variances 1e±200).
 TEST(Fit, AutoIsScaleInvariantAtOneInTenToThePlusMinus100) {
     const Eigen::VectorXd y = allan::simulate(allan::parse_model("white(N=1) + gm(tc=50, sigma=0.5) + rw(K=0.01)"), 1.0, 20000, 107);

@@ -242,7 +242,7 @@ TEST(FormatG17, DigitConversionsMatchPrintf) {
 #endif
 
 TEST(FormatG17, MatchesPrintf) {
-    // DESIGN's contract is printf's %.17g: the same bytes as snprintf on a sample of both kinds of values.
+    // docs/design.md §4's 17 significant digits are printf's %.17g: the same bytes as snprintf on a sample of both kinds of values.
     std::mt19937_64 random(13);
     std::normal_distribution<double> normal;
     std::uniform_real_distribution<double> decade(-40.0, 20.0);

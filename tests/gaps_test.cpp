@@ -1,4 +1,4 @@
-// The gap policies (curve.hpp GapOptions, DESIGN §2) and linear filling (gaps.hpp): the tolerant rule
+// The gap policies (curve.hpp GapOptions, docs/design.md §2) and linear filling (gaps.hpp): the tolerant rule
 // against its definition evaluated directly (support/brute_force.hpp), against the gap-free series a
 // receiver's dropped epochs were cut from, and the strict rule it must reduce to.
 
@@ -32,7 +32,7 @@ using allan::TauGrid;
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
-// The Garmin pattern of issue 14: `run` samples missing every `period`, starting at `offset`.
+// A Garmin log's gap pattern: `run` samples missing every `period`, starting at `offset`.
 Eigen::VectorXd with_periodic_gaps(Eigen::VectorXd y, std::int64_t period, std::int64_t run, std::int64_t offset) {
     for (std::int64_t k = offset; k + run <= y.size(); k += period)
         for (std::int64_t j = 0; j < run; ++j) y(k + j) = nan;
@@ -46,7 +46,7 @@ const Curve::Point* at_m(const Curve& c, std::int64_t m) {
 }
 
 TEST(TolerantGaps, ThreeMissingEvery900KeepTheCurveOfTheGapFreeSeries) {
-    // Issue 14: white + GM, 3 missing every 900 of 22 000: the strict rule stops at m = 256; the tolerant
+    // White + GM, 3 missing every 900 of 22 000: the strict rule stops at m = 256; the tolerant
     // one must reach span/8 and stay within 3 % of the gap-free series to span/20, 10 % to span/5.
     const allan::Model model = allan::parse_model("white(N=0.01) + gm(tc=120, sigma=0.02)");
     const std::int64_t count = 22000;

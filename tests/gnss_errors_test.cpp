@@ -25,7 +25,7 @@ using namespace allan::io;
 constexpr double kWgs84A = 6378137.0;
 
 TEST(Geodesy, GsiStationCoordinatesAgree) {
-    // GEONET 0627, 2019-08-27 (GSI F3, quoted in the data manifest): φ, λ, h and X, Y, Z of one point,
+    // GEONET 0627, 2019-08-27 (GSI F3): φ, λ, h and X, Y, Z of one point,
     // φ and λ printed to 1e-9°/1e-8° (0.1 mm / 1 mm), h to 1e-6 m.
     const Ecef x = to_ecef({36.103633693, 140.08631873, 69.750035});
     EXPECT_NEAR(x.x, -3957235.3596, 2e-3);
@@ -337,7 +337,7 @@ TEST(ReferenceChoice, RefusesPointsFarBelowTheSurface) {
     EXPECT_EQ(ReferenceChoice::parse("6279137,0,0", true).ecef.x, 6279137);  // a − 99000 m
 }
 
-// Time windows (issue 14): from --skip to --skip + --duration after the first epoch, before the grid and the mean.
+// Time windows: from --skip to --skip + --duration after the first epoch, before the grid and the mean.
 constexpr double kEndless = std::numeric_limits<double>::infinity();
 
 TEST(TimeWindow, ValidatesAndContains) {

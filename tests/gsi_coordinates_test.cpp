@@ -1,5 +1,5 @@
 // The GSI F3/F5 coordinate reader: the GEONET 960627 (TSUKUBA3) files of 2019 and 2025
-// (tests/data/gnss/SOURCE-nmea-gsi.md) against the values the data manifest quotes, and a parse_error at
+// (tests/data/gnss/SOURCE-nmea-gsi.md) against the values those files give, quoted here, and a parse_error at
 // file:line:column for bad input.
 
 #include <allan/error.hpp>

@@ -331,7 +331,7 @@ TEST(KalmanErrors, BadArgumentsThrowInvalidArgument) {
 }
 
 // ---------------------------------------------------------------------------------------------------------
-// 5b. Refusals (issue 13, item 7): a term the export cannot represent is named, not exported.
+// 5b. Refusals: a term the export cannot represent is named, not exported.
 
 std::string refusal(const Model& model, double dt, const KalmanOptions& o = {}) {
     try {
@@ -343,7 +343,7 @@ std::string refusal(const Model& model, double dt, const KalmanOptions& o = {}) 
 }
 
 TEST(KalmanErrors, RefusesAnInitialVarianceTheDataNeverSee) {
-    // The runaway fit of the issue: gm(tc = 1.2e63 s, σ = 2.5e27) at 100 Hz. Over the default span 1e6·dt
+    // A runaway fit: gm(tc = 1.2e63 s, σ = 2.5e27) at 100 Hz. Over the default span 1e6·dt
     // its Allan variance is σ²·(2/3)·span/Tc, 1e-59 of its P0.
     const Model runaway{{WhiteNoise::from_density(0.01), GaussMarkov::from_sigma(1.2e63, 2.5e27), RandomWalk::from_density(2e-4)}};
     const std::string what = refusal(runaway, 0.01);

@@ -1,4 +1,4 @@
-// The model SPEC (DESIGN §4): the paper's Table 3 read into the right fields, every way of writing a term,
+// The model SPEC (docs/design.md §4): the paper's Table 3 read into the right fields, every way of writing a term,
 // exact round trips (bit for bit, by the compiler's own reading of the literals as reference), and every
 // error with its column.
 

@@ -1,5 +1,5 @@
 // Tests of the noise-model catalogue (models.hpp). Each closed form is checked against something the code
-// does not use: the Allan integral of its PSD by quadrature, the autocovariance sum of DESIGN §3 in long
+// does not use: the Allan integral of its PSD by quadrature, the autocovariance sum of docs/design.md §3 in long
 // double, a brute-force covariance of cluster means, the published GM peak, and the limits.
 
 #include <allan/models.hpp>
@@ -65,7 +65,7 @@ double avar_from_psd(const std::function<double(double)>& G, double tau, double 
     return sum;
 }
 
-// σ²(m) = m⁻² Σ_{|k|<m} (m − |k|)(R(k) − R(m + k)), DESIGN §3, summed in long double.
+// σ²(m) = m⁻² Σ_{|k|<m} (m − |k|)(R(k) − R(m + k)), docs/design.md §3, summed in long double.
 double avar_from_autocovariance(const std::function<long double(std::int64_t)>& R, std::int64_t m) {
     long double sum = 0;
     for (std::int64_t k = -(m - 1); k <= m - 1; ++k)
@@ -161,7 +161,7 @@ TEST(ModelsPsdIntegral, QuantizationWithItsCutOff) {
 }
 
 TEST(ModelsPsdIntegral, RatesAtOneHertzFollowDesign) {
-    // DESIGN §2 levels at f = 1/(2π) Hz, where (2πf) = 1.
+    // docs/design.md §2 levels at f = 1/(2π) Hz, where (2πf) = 1.
     const double f = 1.0 / (2.0 * pi);
     EXPECT_REL_NEAR(allan::psd(WhiteNoise{2.0}, f), 8.0, 1e-15);
     EXPECT_REL_NEAR(allan::psd(RandomWalk{2.0}, f), 8.0, 1e-15);
@@ -242,7 +242,8 @@ TEST(ModelsDiscrete, RandomWalkAgainstCovarianceOfClusterMeans) {
 }
 
 TEST(ModelsDiscrete, GaussMarkovAgainstCovarianceOfClusterMeans) {
-    // The same brute force for a stationary term, a second check independent of the DESIGN sum.
+    // The same brute force for a stationary term, a second check independent of the autocovariance sum of
+    // docs/design.md §3.
     const GaussMarkov g = GaussMarkov::from_sigma(0.042, 2.0);
     const long double phi = std::exp(-0.02L / 0.042L);
     const auto C = [&](std::int64_t i, std::int64_t j) { return 4.0L * std::pow(phi, static_cast<long double>(i > j ? i - j : j - i)); };
@@ -315,7 +316,7 @@ TEST(ModelsDiscrete, TendsToTheContinuousFormsForShortSamples) {
 }
 
 // ---------------------------------------------------------------------------------------------------------
-// 3. Gauss–Markov limits and the read-off constants of DESIGN §3.
+// 3. Gauss–Markov limits and the read-off constants of docs/design.md §3.
 
 TEST(ModelsGaussMarkov, ShortTauIsARandomWalkWithKEqualToQ) {
     // σ²(T)/σ² = 2x/3 − x²/2 + …, x = T/Tc: relative distance from q²T/3 is 3x/4 + O(x²).
@@ -347,7 +348,7 @@ TEST(ModelsGaussMarkov, AdevPeaksAt1Point8926TcWith0Point6174Sigma) {
     const std::pair<double, double> peak = boost::math::tools::brent_find_minima(minus_adev, 0.1 * g.tc, 10.0 * g.tc, std::numeric_limits<double>::digits / 2);
     EXPECT_NEAR(peak.first / g.tc, 1.8926, 5e-5);
     EXPECT_NEAR(-peak.second / g.sigma, 0.6174, 5e-5);
-    // The read-off rule of Table 1 / DESIGN §3 recovers the term from the peak.
+    // The read-off rule of Table 1 / docs/design.md §3 recovers the term from the peak.
     EXPECT_NEAR(peak.first / 1.89, g.tc, 2e-3 * g.tc);
     EXPECT_NEAR(-peak.second / 0.6174, g.sigma, 1e-4 * g.sigma);
 }
@@ -591,7 +592,7 @@ TEST(ModelsGm2, LimitsOfTheContinuousForm) {
 }
 
 TEST(ModelsGm2, DiscreteAgainstAutocovarianceSum) {
-    // DESIGN §3's sum over the reference R(kτ0) in long double, from 1e-3 to 3 radians per sample.
+    // docs/design.md §3's sum over the reference R(kτ0) in long double, from 1e-3 to 3 radians per sample.
     const std::vector<std::int64_t> ms = {1, 2, 3, 5, 10, 24, 25, 64, 100, 333, 1000, 4096};
     for (double zeta : {0.2, inv_sqrt2, 0.95})
         for (double u0 : {1e-3, 0.02, 0.3, 1.0, 3.0}) {

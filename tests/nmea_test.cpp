@@ -61,7 +61,7 @@ const std::string kRmc = nmea_sentence("GPRMC,160002.00,A,3606.2180069,N,14005.1
 const std::string kGga = nmea_sentence("GPGGA,160002.00,3606.2180069,N,14005.1791604,E,5,11,1.1,32.072,M,38.037,M,0.0,");
 
 TEST(Nmea, ChecksumHelperMatchesTheRealFile) {
-    // The first two lines of ref_L6.nmea, as MANIFEST.md prints them.
+    // The first two lines of ref_L6.nmea, quoted from the file.
     EXPECT_EQ(kRmc, "$GPRMC,160002.00,A,3606.2180069,N,14005.1791604,E,0.00,0.00,270819,0.0,E,D*3B");
     EXPECT_EQ(kGga, "$GPGGA,160002.00,3606.2180069,N,14005.1791604,E,5,11,1.1,32.072,M,38.037,M,0.0,*73");
 }
@@ -78,7 +78,7 @@ TEST(Nmea, ClasL6Session) {
 
     const auto& e = f.epochs.front();
     EXPECT_EQ(e.line, 2);
-    // 160002.00 UTC on 2019-08-27 (RMC 270819); + 18 leap seconds = 16:00:20 GPST, MANIFEST's first epoch.
+    // 160002.00 UTC on 2019-08-27 (RMC 270819); + 18 leap seconds = 16:00:20 GPST, the file's first epoch.
     EXPECT_EQ(e.time, seconds_since_gps_epoch(2019, 8, 27, 16, 0, 2.0));
     EXPECT_EQ(e.time + 18.0, seconds_since_gps_epoch(2019, 8, 27, 16, 0, 20.0));
     EXPECT_DOUBLE_EQ(e.a, 36.0 + 6.2180069 / 60.0);

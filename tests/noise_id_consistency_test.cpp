@@ -1,4 +1,4 @@
-// Noise identification as a function of the data and τ only (issue 15): each τ alone gives what it gives
+// Noise identification as a function of the data and τ only: each τ alone gives what it gives
 // inside any list, and at the long τ of long series the interval is never narrower than the true noise
 // type allows.
 

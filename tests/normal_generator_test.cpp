@@ -1,5 +1,5 @@
 // NormalGenerator (detail/normal_generator.hpp): its bulk fill(), operator() and uniform(), in any
-// interleaving, against the independent reference of DESIGN §2, a plain std::mt19937_64 driving
+// interleaving, against the independent reference of docs/design.md §2, a plain std::mt19937_64 driving
 // boost::random::normal_distribution<double>, bit for bit; and the simulator's add_* terms, which draw in
 // blocks, against the one-draw-at-a-time loops they replaced, driven by that reference.
 
@@ -50,7 +50,7 @@ struct ReferenceNormals {
         tails += std::abs(x) > boost::random::detail::normal_table<double>::table_x[1];
         return x;
     }
-    double uniform() { return (static_cast<double>(engine() >> 11) + 0.5) * 0x1.0p-53; }  // DESIGN §2's 53 bits
+    double uniform() { return (static_cast<double>(engine() >> 11) + 0.5) * 0x1.0p-53; }  // one raw word's top 53 bits
     CountingEngine engine;
     boost::random::normal_distribution<double> ziggurat;
     std::int64_t rare = 0, tails = 0;

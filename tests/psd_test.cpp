@@ -1,4 +1,4 @@
-// Welch PSD (psd.hpp) of simulated series against the catalogue's closed forms (DESIGN §2), Parseval,
+// Welch PSD (psd.hpp) of simulated series against the catalogue's closed forms (docs/design.md §2), Parseval,
 // the slope fit, and gaps: short ones filled and counted, long ones shortening the segments, none usable.
 
 #include <allan/models.hpp>
@@ -126,7 +126,7 @@ TEST(Psd, TooShortASeriesSaysHowManySamplesItNeeds) {
     EXPECT_EQ(psd_error(Eigen::VectorXd::LinSpaced(8, 0, 7)), "");  // 8 samples: one segment of 8
 }
 
-// White + GM (the Garmin-like log): 3 missing samples every 900 of 22 000.
+// White + GM with a Garmin log's gap pattern: 3 missing samples every 900 of 22 000.
 constexpr Eigen::Index kGarminSamples = 22000, kGapEvery = 900, kGapLength = 3;
 const allan::Model kWhiteGm{{allan::WhiteNoise::from_density(0.5), allan::GaussMarkov::from_sigma(60.0, 1.0)}};
 

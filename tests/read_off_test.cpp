@@ -1,5 +1,5 @@
 // Read-off rules (Niu et al. 2013, Table 1; IEEE 952 Annex C) on exact Allan curves whose closed forms are
-// written here from DESIGN §2/§3, independently of models.hpp: single terms must be read back exactly,
+// written here from docs/design.md §2/§3, independently of models.hpp: single terms must be read back exactly,
 // overlapping terms within bounds derived below.
 
 #include <allan/read_off.hpp>
@@ -24,7 +24,7 @@ using allan::Curve;
 
 constexpr double kPi = 3.141592653589793;
 
-// Closed-form Allan variances (DESIGN §2, §3).
+// Closed-form Allan variances (docs/design.md §2, §3).
 double white_avar(double N, double tau) { return N * N / tau; }
 double rw_avar(double K, double tau) { return K * K * tau / 3; }
 double flicker_avar(double B) { return 2 * B * B * std::log(2.0) / kPi; }

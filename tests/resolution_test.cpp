@@ -110,7 +110,7 @@ TEST(Resolution, RoundedNoiseUnderAnEcefOffset) {
 }
 
 TEST(Resolution, FewLevelsOfAnRtkHeight) {
-    // issue 14: 1110 of 1121 epochs at one height, the others 0.1 m above or below (sd ≈ 0.01 m, step 10 sd).
+    // 1110 of 1121 epochs at one height, the others 0.1 m above or below (sd ≈ 0.01 m, step 10 sd).
     Eigen::VectorXd h = Eigen::VectorXd::Constant(1121, 0.0);
     for (int i = 0; i < 11; ++i) h(100 * i + 7) = i % 3 == 0 ? -0.1 : 0.1;
     const allan::Resolution r = detect_resolution(h);

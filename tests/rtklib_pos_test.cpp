@@ -1,5 +1,5 @@
-// RTKLIB .pos reader: real files (tests/data/gnss/SOURCE.md) checked against counts of the data
-// manifest, against the files' raw text read independently here, and against the week/TOW the
+// RTKLIB .pos reader: real files (tests/data/gnss/SOURCE.md) checked against counts taken from the
+// files beforehand, against the files' raw text read independently here, and against the week/TOW the
 // headers print; small texts for the forms no real file has (d'", xyz, UTC/JST, separators) and for
 // every error.
 
@@ -290,8 +290,8 @@ TEST(RtklibPos, FormatOverrideWithoutHeader) {
     for (std::string l; std::getline(in, l);) rows += (l.empty() || l[0] == '%') ? "%\n" : l + "\n";
     expect_same_epochs(parse_rtklib_pos(text, "x"), parse_rtklib_pos(rows, "x", RtklibFormat::llh));
 
-    // A named form that the column titles contradict is refused, naming both (issue 14: degrees read as
-    // metres); one that agrees is accepted; without titles the named form is taken as given.
+    // A named form that the column titles contradict is refused, naming both (degrees read as
+    // metres would be nonsense); one that agrees is accepted; without titles the named form is taken as given.
     for (const RtklibFormat named : {RtklibFormat::enu, RtklibFormat::xyz}) {
         try {
             parse_rtklib_pos(text, "x", named);
@@ -356,7 +356,7 @@ TEST(RtklibPos, DmsLatitudeLongitude) {
 }
 
 TEST(RtklibPos, XyzEcefWithXyzRefPos) {
-    // GSI GEONET 0627 (TSUKUBA3), 2019-08-27 (data manifest): X, Y, Z and its published φ, λ, h.
+    // GSI GEONET 0627 (TSUKUBA3), 2019-08-27 (GSI F3): X, Y, Z and its published φ, λ, h.
     const std::string text =
         "% ref pos   :  -3957235.3596   3310368.1892   3737529.6986\n"
         "% (x/y/z-ecef=WGS84,Q=1:fix,2:float,3:sbas,4:dgps,5:single,6:ppp,ns=# of satellites)\n"

@@ -33,7 +33,7 @@ const unsigned kThreadCounts[] = {1, 2, 3, 8};
 
 // 2^20 + 5 samples: 17 blocks of the mean and cumulative sum, 17 tasks of the term sums, so up to four
 // threads take part; the odd length leaves a tail in every vector loop. White noise plus a random walk
-// plus an ECEF-sized offset (DESIGN §2), so that the mean removal and the compensated sums matter.
+// plus an ECEF-sized offset (docs/design.md §2), so that the mean removal and the compensated sums matter.
 Eigen::VectorXd series(bool with_gaps) {
     const Eigen::Index n = (Eigen::Index(1) << 20) + 5;
     Eigen::VectorXd y = allan::test::gaussian_white(n, 7);

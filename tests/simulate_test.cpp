@@ -1,5 +1,5 @@
 // The simulator (simulate.hpp) against the exact Allan variances of the sampled processes (written here
-// from DESIGN §3, independently of models.hpp), with the library's own EDF bands, over several seeds.
+// from docs/design.md §3, independently of models.hpp), with the library's own EDF bands, over several seeds.
 
 #include <allan/parallel.hpp>
 #include <allan/simulate.hpp>
@@ -54,7 +54,7 @@ TEST(Simulate, WhiteNoiseMatchesItsExactCurve) {
 }
 
 TEST(Simulate, RandomWalkMatchesItsExactDiscreteCurve) {
-    const double K = 3e-3, tau0 = 2.0;  // K²τ0(2m² + 1)/(6m), DESIGN §3
+    const double K = 3e-3, tau0 = 2.0;  // K²τ0(2m² + 1)/(6m), docs/design.md §3
     expect_within_bands(allan::RandomWalk::from_density(K), tau0, 20000,
                         [&](std::int64_t m) {
                             const double md = static_cast<double>(m);
@@ -69,7 +69,7 @@ TEST(Simulate, GaussMarkovMatchesTheExactAr1Curve) {
         const double sigma = 1.5, tau0 = 0.02, phi = std::exp(-tau0 / tc);
         expect_within_bands(allan::GaussMarkov::from_sigma(tc, sigma), tau0, 20000,
                             [&](std::int64_t m) {
-                                // σ²(1−φ²)(m − 3φ − mφ² + 4φ^{m+1} − φ^{2m+1}) / (m²(1−φ)²(1−φ²)), DESIGN §3
+                                // σ²(1−φ²)(m − 3φ − mφ² + 4φ^{m+1} − φ^{2m+1}) / (m²(1−φ)²(1−φ²)), docs/design.md §3
                                 const double md = static_cast<double>(m);
                                 return sigma * sigma *
                                        (md - 3 * phi - md * phi * phi + 4 * std::pow(phi, md + 1) - std::pow(phi, 2 * md + 1)) /
@@ -123,7 +123,7 @@ TEST(Simulate, SinusoidFollowsItsAllanCurve) {
     }
 }
 
-// The second-order Gauss–Markov process, against its exact sampled curve written here from DESIGN §3's sum
+// The second-order Gauss–Markov process, against its exact sampled curve written here from docs/design.md §3's sum
 // over R(k) = σ²e^{−ζu k}(cos(√(1−ζ²)uk) + ζ/√(1−ζ²)·sin(√(1−ζ²)uk)), u = ω₀τ0 (Brown & Hwang 2012, ch. 2).
 double gm2_exact_avar(double sigma, double u, double zeta, std::int64_t m) {
     const double c = std::sqrt(1 - zeta * zeta);
@@ -204,8 +204,9 @@ TEST(Simulate, SeedsReproduceAndDiffer) {
 }
 
 TEST(Simulate, NormalsAreBoostsZigguratOnMt19937_64) {
-    // DESIGN §2: the deviates are Boost.Random's ziggurat driven by std::mt19937_64's words, so any
-    // platform with both reproduces them; uniform() takes one word, 53 bits of it.
+    // docs/design.md §2 (raw words of std::mt19937_64, transformed by the library): the deviates are
+    // Boost.Random's ziggurat driven by std::mt19937_64's words, so any platform with both reproduces them;
+    // uniform() takes one word, 53 bits of it.
     std::mt19937_64 bits(1);
     boost::random::normal_distribution<double> ziggurat;
     allan::detail::NormalGenerator g(1);

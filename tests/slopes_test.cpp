@@ -1,4 +1,4 @@
-// Slopes of Allan curves (slopes.hpp) against closed forms written here from DESIGN §2/§3, independently
+// Slopes of Allan curves (slopes.hpp) against closed forms written here from docs/design.md §2/§3, independently
 // of models.hpp, and against simulated white noise with a statistical bound.
 
 #include <allan/simulate.hpp>
@@ -22,7 +22,7 @@ namespace {
 using allan::Curve;
 using allan::RegionKind;
 
-// Closed-form Allan variances (DESIGN §2, §3).
+// Closed-form Allan variances (docs/design.md §2, §3).
 double white_avar(double N, double tau) { return N * N / tau; }
 double rw_avar(double K, double tau) { return K * K * tau / 3; }
 double quant_avar(double Q, double tau) { return 3 * Q * Q / (tau * tau); }

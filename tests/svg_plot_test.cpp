@@ -768,7 +768,8 @@ TEST(PsdPlot, LeavesOutTermsWithoutADensityAndDrawsTheRest) {
               (std::vector<std::string>{"E: white(N=0.5)", "E: gm(tc=20, sigma=1)", "N: white(N=0.5)", "N: gm(tc=20, sigma=1)"}));
     EXPECT_EQ(elements(group(*root, "data", "E"), "circle").size(), axes[0].psd.points.size());
     EXPECT_EQ(with_class(group(*root, "data", "E"), "bar").size(), axes[0].psd.points.size());
-    // The total at the highest frequency: 2N² + 4σ²Tc/(1 + (2πfTc)²) (DESIGN §2), the ramp and the sine left out.
+    // The total at the highest frequency: 2N² + 4σ²Tc/(1 + (2πfTc)²) (docs/design.md §2), the ramp and the
+    // sine left out.
     const Mapping map = mapping_of(*root);
     const double f = axes[0].psd.points.back().f, w = 2 * 3.141592653589793 * f * kGm.tc;
     const double expected = 2 * kWhite.N * kWhite.N + 4 * kGm.sigma * kGm.sigma * kGm.tc / (1 + w * w);

@@ -1,4 +1,4 @@
-// TauGrid: the m sequences of DESIGN §2 and the parser of the command's --taus.
+// TauGrid: the m sequences of docs/design.md §2 and the parser of the command's --taus.
 
 #include <allan/tau_grid.hpp>
 

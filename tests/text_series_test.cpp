@@ -112,7 +112,7 @@ std::string error_of(const std::string& text, const allan::io::TextFormat& forma
 bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 TEST(TextSeries, DecimalCommasAreRefusedWithAHint) {
-    // Read as columns, "1,288185" would be the value 1 (issue 14): refused where it first appears.
+    // Read as columns, "1,288185" would be the value 1: refused where it first appears.
     const std::string one = error_of("1.5\n1,288185\n");
     EXPECT_EQ(one.rfind("in.txt:2:1: '1,288185': decimal comma? use --decimal-comma", 0), 0u) << one;
     EXPECT_EQ(error_of("1,2;3,4\n").rfind("in.txt:1:1: '1,2': decimal comma?", 0), 0u) << error_of("1,2;3,4\n");

@@ -302,7 +302,7 @@ TEST(Theo1FastForm, CurveEqualsLiteralOnAllPowerLaws) {
 }
 
 TEST(Theo1Invariance, OffsetAndFrequencyOffset) {
-    // A constant offset (DESIGN §2), with the default noise identification and bias; and a frequency
+    // A constant offset (docs/design.md §2), with the default noise identification and bias; and a frequency
     // offset (a phase ramp), which Thêo1 cancels term by term (the noise identification does not).
     const Eigen::VectorXd x = power_law_phase(1, 5001, 7);
     Eigen::VectorXd offset = x, ramp = x;

@@ -246,7 +246,7 @@ Plain plain_htot(const std::vector<double>& y, std::size_t m) {
 
 std::vector<double> to_vector(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
-// x_0 = 0, x_{k+1} = x_k + τ0·y_k (DESIGN §2).
+// x_0 = 0, x_{k+1} = x_k + τ0·y_k (docs/design.md §2).
 Eigen::VectorXd integrate(const Eigen::VectorXd& y, double tau0) {
     Eigen::VectorXd x(y.size() + 1);
     x(0) = 0;
@@ -498,7 +498,7 @@ TEST(TotalPlainDefinition, RateAndPhaseFormsAgreeAndAnOffsetChangesNothing) {
         for (std::size_t i = 0; i < r.size(); ++i) {
             EXPECT_EQ(r[i].n, p[i].n);
             EXPECT_REL_NEAR(r[i].avar, p[i].avar, 1e-9);
-            EXPECT_REL_NEAR(o[i].avar, r[i].avar, 1e-7);  // DESIGN §2
+            EXPECT_REL_NEAR(o[i].avar, r[i].avar, 1e-7);  // docs/design.md §2
         }
     }
 }

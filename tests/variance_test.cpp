@@ -171,7 +171,7 @@ TEST(Invariance, RateAndPhaseFromItGiveTheSameCurve) {
     const Eigen::VectorXd y = gaussian_white(3000, 11);
     Eigen::VectorXd x(y.size() + 1);
     x(0) = 0;
-    for (Eigen::Index k = 0; k < y.size(); ++k) x(k + 1) = x(k) + tau0 * y(k);  // DESIGN §2
+    for (Eigen::Index k = 0; k < y.size(); ++k) x(k + 1) = x(k) + tau0 * y(k);  // docs/design.md §2
     const Curve ry = allan::overlapping_avar(y, tau0, TauGrid::all());
     const Curve rx = allan::overlapping_avar(x, tau0, TauGrid::all(), DataKind::phase);
     const Curve ay = allan::avar(y, tau0, TauGrid::all());
@@ -187,7 +187,7 @@ TEST(Invariance, RateAndPhaseFromItGiveTheSameCurve) {
 }
 
 TEST(Invariance, ConstantOffsetOfAnEcefCoordinate) {
-    // DESIGN §2: adding 6.4e6 to unit-scale noise moves no deviation by more than 1e-7 relative.
+    // docs/design.md §2: adding 6.4e6 to unit-scale noise moves no deviation by more than 1e-7 relative.
     const Eigen::VectorXd y = gaussian_white(100000, 5);
     const Eigen::VectorXd shifted = (y.array() + 6.4e6).matrix();
     for (DataKind kind : {DataKind::rate, DataKind::phase}) {
@@ -223,7 +223,7 @@ TEST(Counts, TermCountsFollowDesign) {
     EXPECT_EQ(a.gaps, 0);
 }
 
-// --- gaps: the DESIGN §2 rule against a brute-force evaluation of the definition ------------------
+// --- gaps: the docs/design.md §2 rule against a brute-force evaluation of the definition ------------------
 
 // Rate data: the mean of each cluster directly; a term counts only if all 2m samples are valid.
 double brute_rate_avar(const Eigen::VectorXd& y, std::int64_t m, std::int64_t stride, std::int64_t& n) {

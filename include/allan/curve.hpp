@@ -12,7 +12,7 @@
 
 namespace allan {
 
-/// What the samples are (DESIGN §2). `rate`: y_k averaged over clusters (position errors, gyro rates,
+/// What the samples are (docs/design.md §2). `rate`: y_k averaged over clusters (position errors, gyro rates,
 /// fractional frequency). `phase`: x_k, Stable32's phase data; x_{k+1} = x_k + τ0·y_k.
 enum class DataKind { rate, phase };
 
@@ -37,7 +37,7 @@ enum class Statistic {
 };
 
 /// The second- and third-difference statistics and TOTDEV: the ones with a brute-force definition in the tests
-/// and the gap rules of DESIGN §2.
+/// and the gap rules of docs/design.md §2.
 inline constexpr Statistic difference_statistics[] = {Statistic::adev, Statistic::oadev, Statistic::mdev,
                                                       Statistic::tdev, Statistic::hdev,  Statistic::ohdev,
                                                       Statistic::totdev};
@@ -116,7 +116,7 @@ struct IntervalOptions {
     static IntervalOptions with_alpha(int alpha, double confidence = 0.683) { return {true, confidence, true, alpha}; }
 };
 
-/// How missing (NaN) samples enter a statistic (DESIGN §2 "Gaps").
+/// How missing (NaN) samples enter a statistic (docs/design.md §2 "Gaps").
 enum class GapPolicy {
     strict,    ///< a term is used only if every sample it touches is valid (Stable32; the library's default)
     tolerant,  ///< rate data: a cluster mean uses its valid samples when at least `min_valid` of them are valid

@@ -10,7 +10,7 @@
 /// edf_mtotdev and edf_htotdev: the fits Stable32 uses for the modified (and time) and Hadamard total variances.
 ///
 /// All take the number of PHASE points N_x. Rate (frequency) data of N samples have N_x = N + 1
-/// phase points (DESIGN §2); this is the count that reproduces Stable32 for frequency input too.
+/// phase points (docs/design.md §2); this is the count that reproduces Stable32 for frequency input too.
 
 #include <allan/error.hpp>
 

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The one exception family of allan (DESIGN §2): every bad input throws a type derived from
+/// The one exception family of allan (docs/design.md §2): every bad input throws a type derived from
 /// allan::error, whose message says what is wrong and where.
 
 #include <cassert>
@@ -49,7 +49,7 @@ private:
 
 namespace detail {
 
-/// Cold, out-of-line throw so that the loops that check their input stay small (STYLE.md).
+/// Cold, out-of-line throw so that the loops that check their input stay small.
 [[noreturn]] inline void throw_invalid_argument(const std::string& what) { throw invalid_argument(what); }
 
 }  // namespace detail

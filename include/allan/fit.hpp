@@ -426,7 +426,7 @@ inline double variance_scale(const std::vector<Point>& points) { return points.f
 /// v rounded to 32 significant bits (a relative step of 2.3e-10). The objective is flat to ~1e-8 in ln p along
 /// correlated parameters (tc against rw K), so where LM stops there depends on the data's last bits; the
 /// normalised points and starts are rounded so that data in another unit (×k: quotients that differ by a few
-/// 1e-16) give the same fit, and amplitudes exactly k times as large (issue 14). A quotient lands on the other
+/// 1e-16) give the same fit, and amplitudes exactly k times as large. A quotient lands on the other
 /// side of a rounding step with a chance of ~1e-6; 2.3e-10 is far below any point's scatter.
 inline double to_32_bits(double v) {
     if (!(std::isfinite(v) && v != 0)) return v;

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Is a fitted noise model consistent with the curve it was fitted to? Two checks (issue 13, items 4–5):
+/// Is a fitted noise model consistent with the curve it was fitted to? Two checks:
 ///
 /// - judge_fit(): per point, the model/data ratio of the deviations and whether the model lies inside the
 ///   data's 95 % chi-square interval; per fit, χ² of the log-domain residuals (the fit's own objective),

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// Filling missing samples, for the cases where the user asks for it (`--fill linear` on phase data): the
-/// Allan kernels themselves never fill (DESIGN §2), and the tolerant gap policy of rate data is in curve.hpp.
+/// Allan kernels themselves never fill (docs/design.md §2), and the tolerant gap policy of rate data is in
+/// curve.hpp.
 
 #include <Eigen/Core>
 

@@ -10,12 +10,12 @@
 /// the round trip against models.hpp's avar_discrete, and the initial variances against the data's span
 /// (KalmanOptions::span), and refuses, naming the term, a model it cannot represent.
 ///
-/// Units (DESIGN §2): u is the data unit, dt in s. Every state is in u except a ramp's and a gm2's rate state [u/s];
-/// Φ is dimensionless (the ramp's offset-from-rate entry is dt [s]); Qd and P0 in the squared units of
+/// Units (docs/design.md §2): u is the data unit, dt in s. Every state is in u except a ramp's and a gm2's
+/// rate state [u/s]; Φ is dimensionless (the ramp's offset-from-rate entry is dt [s]); Qd and P0 in the squared units of
 /// their states; R in u².
 ///
 /// The blocks, term by term (y is the term's contribution to the output):
-///   white   N [u/√Hz]     no state; R = N²/dt, the variance of one sample (DESIGN §2).
+///   white   N [u/√Hz]     no state; R = N²/dt, the variance of one sample (docs/design.md §2).
 ///   gm      Tc [s], σ [u]  1 state; F = −1/Tc, L = 1, Qc = 2σ²/Tc; Φ = e^{−dt/Tc}, Qd = σ²(1 − e^{−2dt/Tc});
 ///                         P0 = σ² (stationary).
 ///   rw      K [u·√Hz]      1 state; F = 0, L = 1, Qc = K²; Φ = 1, Qd = K²·dt; P0 = 0 (the walk starts at 0;
@@ -192,7 +192,8 @@ std::vector<StateParameter> state_parameters(const T& t) {
 // One term's block at step dt [s] (> 0); `term` is its index in the model (for StateDescription).
 // Each throws invalid_argument for a bad dt or a bad parameter (models.hpp's checks).
 
-/// White noise as measurement noise: no state, R = N²/dt [u²]: the variance of one sample (DESIGN §2, s = N/√dt).
+/// White noise as measurement noise: no state, R = N²/dt [u²]: the variance of one sample
+/// (docs/design.md §2, s = N/√dt).
 inline StateBlock state_block(const WhiteNoise& t, double dt, std::size_t term = 0) {
     detail::models::check(t);
     detail::kalman::check_step(dt);
@@ -577,7 +578,7 @@ inline StateSpaceModel to_state_space(const Model& model, double dt, const Kalma
 }
 
 /// Exact Allan variance [u²] of the output y_k = H·x_k + v_k of a state-space model, taken as rate data at
-/// interval dt averaged over clusters of m samples (DESIGN §2), with x_0 ~ (0, P0): ȳ₂ − ȳ₁ = Σ_k c_k y_k
+/// interval dt averaged over clusters of m samples (docs/design.md §2), with x_0 ~ (0, P0): ȳ₂ − ȳ₁ = Σ_k c_k y_k
 /// (c_k = ∓1/m) is a linear function of x_0, of the process noises w_0 … w_{2m−2} and of v_0 … v_{2m−1}, so
 ///     σ²(m) = ½·(a·P0·aᵀ + Σ_i b_i·Qd·b_iᵀ + 2R/m),
 /// a = Σ_k c_k·H·Φ^k, b_i = Σ_{k>i} c_k·H·Φ^{k−1−i}, by the backward recursion b_{i−1} = c_i·H + b_i·Φ;

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The text form of a noise model, the SPEC of the `allan` command (DESIGN §4): terms joined by `+`,
+/// The text form of a noise model, the SPEC of the `allan` command (docs/design.md §4): terms joined by `+`,
 ///
 ///     white(N=3.9e-3) + gm(tc=175.4, sigma=9.1e-3) + gm(tc=1240, sigma=9.3e-3)
 ///

@@ -4,7 +4,7 @@
 /// curve is read as, each with its continuous-time Allan variance, its exact discrete-time Allan variance
 /// for a sampled series (where one exists), and its one-sided PSD; and a Model, a sum of terms.
 ///
-/// Units (DESIGN §2): u is the data unit, times in s, frequencies in Hz.
+/// Units (docs/design.md §2): u is the data unit, times in s, frequencies in Hz.
 ///   quantization Q [u·s]   AVAR 3Q²/τ²          white N [u/√Hz]      AVAR N²/τ
 ///   flicker B [u]          AVAR 2B²ln2/π        random walk K [u·√Hz] AVAR K²τ/3
 ///   rate ramp R [u/s]      AVAR R²τ²/2          Gauss–Markov Tc [s], σ [u] (stationary std), q = σ·√(2/Tc)
@@ -127,7 +127,7 @@ struct RateRamp {
 };
 
 /// 1st-order Gauss–Markov process: dx/dt = −x/Tc + w, stationary standard deviation σ, driving density q
-/// with σ = q·√(Tc/2) (DESIGN §3; the paper's Table 1 writes √(0.5·q·Tc), which is not consistent).
+/// with σ = q·√(Tc/2) (docs/design.md §3; the paper's Table 1 writes √(0.5·q·Tc), which is not consistent).
 struct GaussMarkov {
     double tc = 0;     ///< correlation time Tc [s]
     double sigma = 0;  ///< stationary standard deviation σ [u]
@@ -263,10 +263,10 @@ Scalar gm_shape(Scalar x) {
 }
 
 /// The discrete Gauss–Markov (AR(1), φ = e^{−x}, x = τ0/Tc) Allan variance over σ² at cluster size m
-/// (DESIGN §3): (m − 3φ − mφ² + 4φ^{m+1} − φ^{2m+1}) / (m²(1−φ)²). The numerator cancels to
+/// (docs/design.md §3): (m − 3φ − mφ² + 4φ^{m+1} − φ^{2m+1}) / (m²(1−φ)²). The numerator cancels to
 /// O(m³x³) while (2m+1)·|x| is small: there its Taylor series in x, Σ_{n≥3} (−1)^n c_n x^n/n! with
 /// c_n = −3 − m·2^n + 4(m+1)^n − (2m+1)^n. Scalar double or std::complex<double> (as gm_shape: the sum of
-/// DESIGN §3 is a geometric one, valid for any φ ≠ 1).
+/// docs/design.md §3 is a geometric one, valid for any φ ≠ 1).
 template <class Scalar>
 Scalar gm_discrete_shape(std::int64_t m, Scalar x) {
     using std::abs;
@@ -489,7 +489,7 @@ inline double avar(const RateRamp& t, double tau) {
 }
 
 /// (q·Tc)²/T·[1 − Tc/(2T)(3 − 4e^{−T/Tc} + e^{−2T/Tc})] with q = σ·√(2/Tc). IEEE Std 952-1997
-/// Annex C (correlated noise); Niu et al. 2013, Table 1, with σ = q·√(Tc/2) (DESIGN §3).
+/// Annex C (correlated noise); Niu et al. 2013, Table 1, with σ = q·√(Tc/2) (docs/design.md §3).
 /// A series expansion below T = Tc/2 keeps full relative accuracy as T/Tc → 0 (→ q²T/3).
 inline double avar(const GaussMarkov& t, double tau) {
     detail::models::check(t);
@@ -498,7 +498,7 @@ inline double avar(const GaussMarkov& t, double tau) {
 }
 
 /// σ²·Re[(1 − ic)·gm_shape(λτ)], λ = ζω₀ − iω_d, c = ζ/√(1−ζ²): the first-order GM's form continued to the
-/// complex rate λ of R(t) = σ²Re[(1 − ic)e^{−λ|t|}] (Brown & Hwang 2012, ch. 2, for R; DESIGN §3 for AVAR
+/// complex rate λ of R(t) = σ²Re[(1 − ic)e^{−λ|t|}] (Brown & Hwang 2012, ch. 2, for R; docs/design.md §3 for AVAR
 /// as a linear functional of R). → σ²(ω₀τ)²/2 for ω₀τ ≪ 1 (slope +1 in ADEV: the process is smooth),
 /// → 4ζσ²/(ω₀τ) for ω₀τ ≫ 1 (white, N² = G(0)/2). Below ω₀τ = 1 a real series that drops the term which
 /// cancels exactly (see gm2_shape_series), so the relative accuracy holds as ω₀τ → 0.
@@ -591,7 +591,7 @@ inline double avar_discrete(const FlickerNoise& t, std::int64_t m, double tau0) 
     return 2 * t.B * t.B / (detail::models::pi * static_cast<double>(m * m)) * detail::models::kasdin_flicker_integral(m);
 }
 
-/// K²τ0(2m² + 1)/(6m), the sampled random walk with increments of variance K²τ0 (DESIGN §3).
+/// K²τ0(2m² + 1)/(6m), the sampled random walk with increments of variance K²τ0 (docs/design.md §3).
 inline double avar_discrete(const RandomWalk& t, std::int64_t m, double tau0) {
     detail::models::check(t);
     detail::models::check_cluster(m, tau0, "avar_discrete");
@@ -608,7 +608,7 @@ inline double avar_discrete(const RateRamp& t, std::int64_t m, double tau0) {
 }
 
 /// σ²(1−φ²)(m − 3φ − mφ² + 4φ^{m+1} − φ^{2m+1}) / (m²(1−φ)²(1−φ²)), φ = e^{−τ0/Tc}: the AR(1)
-/// series sampled from the process (DESIGN §3). Evaluated without cancellation for τ0, mτ0 ≪ Tc.
+/// series sampled from the process (docs/design.md §3). Evaluated without cancellation for τ0, mτ0 ≪ Tc.
 inline double avar_discrete(const GaussMarkov& t, std::int64_t m, double tau0) {
     detail::models::check(t);
     detail::models::check_cluster(m, tau0, "avar_discrete");
@@ -616,7 +616,7 @@ inline double avar_discrete(const GaussMarkov& t, std::int64_t m, double tau0) {
 }
 
 /// σ²·Re[(1 − ic)·D(m, λτ0)], D the AR(1) form above at the complex φ = e^{−λτ0}: the samples x(kτ0) of
-/// the gm2 process taken as rate data, R(k) = σ²Re[(1 − ic)φ^{|k|}] in DESIGN §3's sum (a geometric
+/// the gm2 process taken as rate data, R(k) = σ²Re[(1 − ic)φ^{|k|}] in docs/design.md §3's sum (a geometric
 /// series, valid for complex φ). Evaluated without the cancellation of its first-order term while
 /// (2m+1)ω₀τ0 < 1 (gm2_discrete_shape).
 inline double avar_discrete(const SecondOrderGaussMarkov& t, std::int64_t m, double tau0) {
@@ -640,24 +640,24 @@ inline double avar_discrete(const Sinusoid& t, std::int64_t m, double tau0) {
 }
 
 // ---------------------------------------------------------------------------------------------------------
-// One-sided PSD [u²/Hz] at frequency f [Hz] (> 0), DESIGN §2: the continuous-time PSD whose Allan
+// One-sided PSD [u²/Hz] at frequency f [Hz] (> 0), docs/design.md §2: the continuous-time PSD whose Allan
 // integral σ²(τ) = 2∫₀^∞ G(f)·sin⁴(πfτ)/(πfτ)² df is avar().
 
-/// 2N². IEEE Std 952-1997 Annex C (one-sided form of DESIGN §2).
+/// 2N². IEEE Std 952-1997 Annex C (one-sided form of docs/design.md §2).
 inline double psd(const WhiteNoise& t, double f) {
     detail::models::check(t);
     detail::models::check_frequency(f, "psd");
     return 2.0 * t.N * t.N;
 }
 
-/// B²/(πf). IEEE Std 952-1997 Annex C without its low-frequency cut-off (DESIGN §2).
+/// B²/(πf). IEEE Std 952-1997 Annex C without its low-frequency cut-off (docs/design.md §2).
 inline double psd(const FlickerNoise& t, double f) {
     detail::models::check(t);
     detail::models::check_frequency(f, "psd");
     return t.B * t.B / (3.141592653589793 * f);
 }
 
-/// 2K²/(2πf)². IEEE Std 952-1997 Annex C (DESIGN §2).
+/// 2K²/(2πf)². IEEE Std 952-1997 Annex C (docs/design.md §2).
 inline double psd(const RandomWalk& t, double f) {
     detail::models::check(t);
     detail::models::check_frequency(f, "psd");
@@ -665,7 +665,7 @@ inline double psd(const RandomWalk& t, double f) {
     return 2.0 * t.K * t.K / (w * w);
 }
 
-/// 4σ²Tc/(1 + (2πfTc)²) = 2(q·Tc)²/(1 + (2πfTc)²). IEEE Std 952-1997 Annex C (DESIGN §2).
+/// 4σ²Tc/(1 + (2πfTc)²) = 2(q·Tc)²/(1 + (2πfTc)²). IEEE Std 952-1997 Annex C (docs/design.md §2).
 inline double psd(const GaussMarkov& t, double f) {
     detail::models::check(t);
     detail::models::check_frequency(f, "psd");
@@ -729,7 +729,7 @@ inline double psd(const Quantization& t, double f) {
 // ---------------------------------------------------------------------------------------------------------
 // Autocovariances [u²] at a lag [s] (any sign; R is even).
 
-/// σ²·e^{−|lag|/Tc} (DESIGN §3).
+/// σ²·e^{−|lag|/Tc} (docs/design.md §3).
 inline double autocovariance(const GaussMarkov& t, double lag) {
     detail::models::check(t);
     if (!std::isfinite(lag)) detail::throw_invalid_argument("autocovariance: the lag must be finite, got " + detail::models::number(lag) + " s");
@@ -756,7 +756,7 @@ inline double structure_function(const SecondOrderGaussMarkov& t, double lag) {
 // ---------------------------------------------------------------------------------------------------------
 // The same for a Term (the variant) and for a Model (the sum over its terms; an empty model gives 0).
 
-/// The SPEC name of a term (DESIGN §4): "quant", "white", "flicker", "rw", "ramp", "gm", "sine" or "gm2"
+/// The SPEC name of a term (docs/design.md §4): "quant", "white", "flicker", "rw", "ramp", "gm", "sine" or "gm2"
 /// (TermTraits<T>::name).
 inline std::string term_name(const Term& term) { return term_info(term).name; }
 

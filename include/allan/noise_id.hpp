@@ -15,7 +15,7 @@
 ///   Why: a least-squares quadratic (or line) fitted to the n = N/m points of one τ takes away the lowest
 ///   one or two cycles of the series' spectrum, where red (FM) noise keeps most of its power, so the fewer
 ///   the points the more of the FM signal it removes, and what is left looks whiter than the data. On a
-///   caesium record of 556 990 phase points (issue 15) it turned white FM into white PM (α = 2) from
+///   caesium record of 556 990 phase points it turned white FM into white PM (α = 2) from
 ///   m ≈ 5000 (≈ 110 points) on, where Stable32, without the detrend, reports white FM; the EDF of white PM
 ///   at that m is ≈ N, so the interval came out ±0.13 %. On simulated power-law noise of that length the
 ///   two choices differ in a few per cent of seeds only; on every Stable32 table we hold they agree.

@@ -17,7 +17,7 @@
 /// decade grid with M = 4096, 10^6 = 2^6·15625) is left out of a generated grid; an explicit list with such
 /// an m is refused at construction (or, with TauGrid::skip_out_of_range(), lists it in Curve::skipped).
 ///
-/// Missing samples (NaN), the strict rule of DESIGN §2: a term is summed only if no sample it touches is
+/// Missing samples (NaN), the strict rule of docs/design.md §2: a term is summed only if no sample it touches is
 /// missing (rate data: none of the y between its end points; phase data: its three points), and the lag-1
 /// series mask their values alike. The EDF counts all N_x phase points, as overlapping_avar's strict rule does.
 ///
@@ -93,7 +93,7 @@ public:
             detail::throw_invalid_argument("alpha must be one of 2, 1, 0, -1, -2, got " + std::to_string(intervals.alpha));
         history_ = 2 * limit_;
         levels_.emplace_back(0, history_, history_ + level0_blocks * block_samples, false);
-        if (kind_ == DataKind::rate) levels_[0].append(0.0, 0);  // x_0 = 0 (DESIGN §2)
+        if (kind_ == DataKind::rate) levels_[0].append(0.0, 0);  // x_0 = 0 (docs/design.md §2)
         if (grid_.is_explicit()) {
             for (std::int64_t m : grid_.cluster_sizes(0)) {
                 const int level = level_of(m);

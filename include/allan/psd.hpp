@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Power spectral density by Welch's method (Welch 1967) with IEEE Std 952's frequency averaging, to
-/// cross-check an Allan analysis (Niu et al. 2013, Figs. 6 and 9): one-sided density in u²/Hz (DESIGN §2).
+/// cross-check an Allan analysis (Niu et al. 2013, Figs. 6 and 9): one-sided density in u²/Hz (docs/design.md §2).
 ///
 /// Segments of length L (default: the largest power of two <= N/4) with 50 % overlap, a periodic Hann
 /// window, the mean (or a line) removed per segment, |FFT|² scaled by 2τ0/Σw² (not doubled at 0 and

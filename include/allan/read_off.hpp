@@ -38,14 +38,14 @@ namespace allan {
 
 /// Flicker plateau of the Allan deviation over B: √(2 ln2/π) (Table 1 rounds it to 0.6643).
 inline constexpr double flicker_dev_over_B = 0.66428247026796002;
-/// Where the 1st-order Gauss–Markov Allan deviation peaks, T_max/Tc (Table 1: 1.8926; DESIGN §3).
+/// Where the 1st-order Gauss–Markov Allan deviation peaks, T_max/Tc (Table 1: 1.8926; docs/design.md §3).
 /// The root of d/du [(1/u)(1 − (3 − 4e^−u + e^−2u)/(2u))] = 0, computed to 40 digits with mpmath.
 inline constexpr double gauss_markov_peak_tau_over_tc = 1.8926178329250188;
 /// The Gauss–Markov peak Allan deviation over the stationary σ, σ_max/σ (Table 1: 0.6174).
 inline constexpr double gauss_markov_peak_dev_over_sigma = 0.61736428314444137;
 /// Where the Allan deviation of a second-order Gauss–Markov process with ζ = 1/√2 (models.hpp's
 /// SecondOrderGaussMarkov, the SA model) peaks, τ_max·ω₀. The root of d ln σ²/d ln τ = 0 for
-/// σ²(τ) = τ⁻²∫_{−τ}^{τ}(τ − |t|)(R(t) − R(τ + t)) dt (DESIGN §3, continuous form) with
+/// σ²(τ) = τ⁻²∫_{−τ}^{τ}(τ − |t|)(R(t) − R(τ + t)) dt (docs/design.md §3, continuous form) with
 /// R(t) = e^{−ζω₀|t|}(cos ω_d t + ζ/√(1−ζ²)·sin ω_d|t|) (Brown & Hwang 2012, ch. 2), by mpmath quadrature
 /// and root finding at 40 digits (2.939548535491189421513821).
 inline constexpr double gm2_peak_tau_times_w0 = 2.9395485354911894;
@@ -131,7 +131,7 @@ inline bool parabola_vertex(const LogCurve& l, std::size_t i, double& xv, double
     return true;
 }
 
-/// ln of the Gauss–Markov Allan deviation over σ at T = e^v·Tc (DESIGN §3, with (q·Tc)² = 2σ²Tc):
+/// ln of the Gauss–Markov Allan deviation over σ at T = e^v·Tc (docs/design.md §3, with (q·Tc)² = 2σ²Tc):
 /// ½ ln[(2u − 3 + 4e^−u − e^−2u)/u²], u = T/Tc. Below u = 1/2 the numerator, which cancels to 2u³/3,
 /// comes from its series u³·Σ_{k≥3} (−1)^k (4 − 2^k) u^(k−3)/k!.
 inline double gm_log_dev(double v) {
@@ -188,7 +188,7 @@ inline double read_flicker_B(const Curve& curve, double slope_tolerance = read_o
 }
 
 /// 1st-order Gauss–Markov term [Tc in s, σ in u] at the curve's hump, its highest interior local maximum:
-/// the Gauss–Markov Allan deviation (DESIGN §3) through the top point and its two neighbours, i.e. the
+/// the Gauss–Markov Allan deviation (docs/design.md §3) through the top point and its two neighbours, i.e. the
 /// hump's maximum T_max, σ_max located on the exact GM shape rather than on a parabola, and then
 /// Tc = T_max/1.8926, σ = σ_max/0.6174 (Niu et al. 2013, Table 1; the exact constants above). Exact for a
 /// pure Gauss–Markov curve on any grid; on a sum it reads the hump as if it were a GM alone.

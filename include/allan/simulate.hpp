@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Synthetic series of any noise model (models.hpp), to check a fitted model against the data it came
-/// from (Niu et al. 2013, Fig. 5). Reproducible on every platform from the seed (DESIGN §2).
+/// from (Niu et al. 2013, Fig. 5). Reproducible on every platform from the seed (docs/design.md §2).
 ///
 /// Each term of a model draws from its own stream, seeded from (seed, position of the term), so adding a
 /// term to a model leaves the others' samples unchanged. How each term is made, per sample k at τ0:

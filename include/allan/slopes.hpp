@@ -73,7 +73,7 @@ struct Region {
 /// Slope above which a point is rising, and below whose negative it is falling, for the hump rule.
 inline constexpr double hump_slope_threshold = 0.25;
 /// Largest τ ratio spanned by the points between a hump's rise and its fall (slopes within ±0.25). The
-/// continuous Gauss–Markov curve (DESIGN §3) crosses slope +0.25 at T ≈ 0.79·Tc and −0.25 at T ≈ 4.4·Tc
+/// continuous Gauss–Markov curve (docs/design.md §3) crosses slope +0.25 at T ≈ 0.79·Tc and −0.25 at T ≈ 4.4·Tc
 /// (ratio ≈ 5.6); a longer flat stretch is a flicker plateau, not a hump.
 inline constexpr double hump_max_top_ratio = 10.0;
 

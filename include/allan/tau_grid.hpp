@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The cluster sizes m (τ = m·τ0) at which a statistic is evaluated (DESIGN §2).
+/// The cluster sizes m (τ = m·τ0) at which a statistic is evaluated (docs/design.md §2).
 
 #include <allan/error.hpp>
 

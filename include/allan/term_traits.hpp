@@ -16,7 +16,7 @@
 ///     parameters(term)                              runtime view: name, unit, value pointer, role, bound, fitted
 ///     term_info(term) / term_info(variant index)     the same facts without values (parsers, tables)
 ///
-/// Units are written relative to the data unit `u` (DESIGN §2): "u", "u/sqrt(Hz)", "u*sqrt(Hz)", "u*s",
+/// Units are written relative to the data unit `u` (docs/design.md §2): "u", "u/sqrt(Hz)", "u*sqrt(Hz)", "u*s",
 /// "u/s", or free of it: "s", "Hz", "rad/s", "" (dimensionless). unit_text() puts the data unit's name in.
 
 #include <array>

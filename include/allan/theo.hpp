@@ -7,7 +7,7 @@
 /// Common parameters as in variance.hpp: `data` rate samples (unit u) or phase samples (s), NaN for
 /// missing ones; `tau0` [s]; `grid` the cluster sizes m; `kind`; `intervals` (noise type, EDF and χ²
 /// bounds). Variances are in u² for rate data and dimensionless for phase data in s. Rate data are
-/// analysed through their phase (DESIGN §2), so both kinds give the same result.
+/// analysed through their phase (docs/design.md §2), so both kinds give the same result.
 ///
 /// Cluster sizes: Thêo1 is defined for even m only, 2 <= m <= N_x − 1, and a point at m has τ = 0.75·m·τ0
 /// (`tau` of the point; `m` keeps the averaging factor, Stable32's "AF"). The odd m of a grid are skipped;

@@ -7,7 +7,7 @@
 ///
 /// Parameters: `data` rate samples (u) or phase samples (s), NaN for missing ones; `tau0` [s]; `grid` the
 /// m, 1 <= m <= N_x − 1 (an explicit m outside throws, or is listed in `skipped`); `kind`. Rate data are
-/// analysed through their phase with their mean removed (DESIGN §2), so a constant frequency offset does
+/// analysed through their phase with their mean removed (docs/design.md §2), so a constant frequency offset does
 /// not enter; remove it from phase data too for the same result (a frequency offset is a phase ramp,
 /// which MTIE and TIE rms, unlike the Allan family, do not cancel).
 ///

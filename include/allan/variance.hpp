@@ -2,7 +2,7 @@
 /// @file
 /// The Allan family (Niu et al. 2013; NIST SP 1065 §5.2): cluster-averaging Allan variance (paper eq. 1),
 /// fully overlapping Allan variance, modified Allan variance and time variance, from rate or phase data,
-/// with the gap rule and offset invariance of DESIGN §2 and, by default, Stable32's confidence intervals.
+/// with the gap rule and offset invariance of docs/design.md §2 and, by default, Stable32's confidence intervals.
 ///
 /// Common parameters: `data` rate samples (data unit u) or phase samples (s), NaN for missing ones; `tau0`
 /// the sample interval [s], finite and > 0; `grid` the cluster sizes; `intervals` whether to identify the

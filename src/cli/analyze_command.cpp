@@ -85,7 +85,7 @@ DisplayUnit display_unit(const std::string& requested, const io::ErrorStatistics
     return mm ? DisplayUnit{"mm", 1000.0} : DisplayUnit{"m", 1.0};
 }
 
-// The unit of a fitted parameter when the data are in `u` (DESIGN §2; term_traits.hpp holds each one).
+// The unit of a fitted parameter when the data are in `u` (docs/design.md §2; term_traits.hpp holds each one).
 std::string parameter_unit(const std::string& term, const std::string& name, const std::string& u) {
     for (const TermInfo& t : term_catalogue())
         if (term == t.name)

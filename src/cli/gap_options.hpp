@@ -1,6 +1,6 @@
 #pragma once
 // The gap options of the commands that compute Allan curves (dev, fit, analyze): --gaps, --min-valid and
-// --fill. The commands default to the tolerant policy for rate data (DESIGN §2); phase data stay strict
+// --fill. The commands default to the tolerant policy for rate data (docs/design.md §2); phase data stay strict
 // unless their missing points are filled on the line between their neighbours (--fill linear).
 
 #include <allan/curve.hpp>

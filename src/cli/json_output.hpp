@@ -1,5 +1,5 @@
 #pragma once
-// The JSON pieces several commands print alike (DESIGN §4): an Allan curve's points as `allan dev` writes
+// The JSON pieces several commands print alike (docs/design.md §4): an Allan curve's points as `allan dev` writes
 // them, a fit as `allan fit` writes it (with its verdict and predictive check, and the tables' one-line
 // summaries of those two), a PSD's points as `allan psd` writes them.
 

@@ -116,7 +116,7 @@ void check_count(const Model& model, std::int64_t count) {
                                " GB, more than this machine's " + detail::models::number(std::floor(memory / 1e9)) + " GB of memory");
 }
 
-// Values [first, last) of y as text, one per line with 17 significant digits (DESIGN's contract; every
+// Values [first, last) of y as text, one per line with 17 significant digits (docs/design.md §4; every
 // double reads back exactly): printf's %.17g, the bytes of std::to_chars with precision 17, from
 // format_g17 (g17_text.hpp), which is several times faster.
 void append_text(std::string& out, const Eigen::VectorXd& y, Eigen::Index first, Eigen::Index last) {

@@ -1,5 +1,5 @@
 #pragma once
-// Outputs that never harm an input (DESIGN §2): no output may be the same file as an input (device and
+// Outputs that never harm an input (docs/design.md §2): no output may be the same file as an input (device and
 // inode, so symlinks and hard links count) or as another output; each is written to a temporary file in
 // its own folder and renamed over its path only once complete, so a failed run leaves the old file.
 

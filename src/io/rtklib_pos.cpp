@@ -1,5 +1,5 @@
 // RTKLIB .pos reader; the layouts are those of RTKLIB 2.4.3 src/solution.c (outsolhead, outpos,
-// outecef, outenu, decode_solopt, decode_soltime), as /work/shared/data/MANIFEST.md summarises them.
+// outecef, outenu, decode_solopt, decode_soltime).
 
 #include <allan/error.hpp>
 #include <allan/io/rtklib_pos.hpp>
@@ -291,7 +291,7 @@ const char* format_name(Layout l) {
 }
 
 // A format the caller names must agree with the file's column titles: an override that read degrees as
-// metres would give nonsense without a word (issue 14, item 8).
+// metres would give nonsense without a word.
 void check_named_format(RtklibFormat format, std::string_view line, const std::string& source, std::int64_t line_no) {
     const std::optional<Title> t = find_title(line);
     if (format == RtklibFormat::detect || !t) return;

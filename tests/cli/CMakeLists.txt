@@ -40,7 +40,7 @@ if(DEFINED ALLAN_DEMO_ARGS)
                        "3600 epochs at 1 s.*accuracy \\[m\\].*  U .*noise model per axis.*  U     model.*Allan plot written to .*demo_allan_deviation.svg\nPSD plot written to")
 endif()
 
-# allan kalman (issue 9): the table of the paper's Table 3 up-axis model at 1 s, Φ = e^{−1/175.4} = 0.994315…
+# allan kalman: the table of the paper's Table 3 up-axis model at 1 s, Φ = e^{−1/175.4} = 0.994315…
 add_test(NAME cli_kalman_table
          COMMAND allan_cli kalman --model "white(N=3.9e-3) + gm(tc=175.4, sigma=9.1e-3) + gm(tc=1240, sigma=9.3e-3)" --dt 1)
 set_tests_properties(cli_kalman_table PROPERTIES PASS_REGULAR_EXPRESSION

@@ -1,4 +1,4 @@
-// The consumer contract of DESIGN §5, compiled against the installed headers and library.
+// The consumer contract of docs/design.md §5, compiled against the installed headers and library.
 // Usage: consumer PHASE.DAT — prints OADEV of PHASE.DAT at m = 1 and exits 0 if it is Stable32's 0.29223,
 // the installed Kalman export gives Φ = e^{−dt/Tc} for a GM term, the installed SVG writer writes a plot, and
 // allan::version() is the package's version (ALLAN_PACKAGE_VERSION, from allanConfigVersion.cmake).

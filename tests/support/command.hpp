@@ -34,7 +34,7 @@ inline CommandResult run_allan(const std::string& args) {
     return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
 }
 
-/// The command fails as DESIGN §2 asks: a non-zero status, nothing on stdout, and on stderr exactly one
+/// The command fails as docs/design.md §2 asks: a non-zero status, nothing on stdout, and on stderr exactly one
 /// line, "allan: …", that contains `fragment` (what is wrong, or where).
 inline void expect_one_line_failure(const std::string& args, const std::string& fragment) {
     const CommandResult r = run_allan(args);

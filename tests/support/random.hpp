@@ -1,5 +1,5 @@
 #pragma once
-// Reproducible Gaussian samples for tests: raw bits of std::mt19937_64, Box–Muller done here (DESIGN §2).
+// Reproducible Gaussian samples for tests: raw bits of std::mt19937_64, Box–Muller done here (docs/design.md §2).
 
 #include <Eigen/Core>
 

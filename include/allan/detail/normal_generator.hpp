@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Standard normal deviates reproducible on every platform (DESIGN §2): raw 64-bit words of
+/// Standard normal deviates reproducible on every platform (docs/design.md §2): raw 64-bit words of
 /// std::mt19937_64 (fully specified by the standard), turned into normals by Boost.Random's ziggurat
 /// (Marsaglia & Tsang 2000, with Boost's 128-layer tables: header-only, the tables are constants), never by
 /// std::normal_distribution, whose algorithm each standard library chooses. One word makes a deviate in

@@ -5,7 +5,7 @@
 /// difference order the running Σw, Σw², Σw_k·w_{k+1} (and the pair sums that the ends need) are kept, so
 /// that r1 = Σ(w_k − w̄)(w_{k+1} − w̄)/Σ(w_k − w̄)² is known at any time with exactly the definition of
 /// noise_id.hpp's lag1_autocorrelation: the mean over the valid values, the numerator over valid pairs.
-/// A NaN marks an invalid value (a term that touches a missing sample, DESIGN §2), as the masked series do.
+/// A NaN marks an invalid value (a term that touches a missing sample, docs/design.md §2), as the masked series do.
 
 #include <allan/detail/compensated_sum.hpp>
 #include <allan/detail/online_kernels.hpp>

@@ -90,7 +90,7 @@ struct ClusterEntry {
     ClusterEntry(std::int64_t m_, int level_, bool on_grid_, bool phase)
         : m(m_), step(m_ >> level_), level(level_), on_grid(on_grid_), next_term(2 * (m_ >> level_)), lag1(phase) {}
 
-    /// Whether the terms ending in [next_term, k1) touch no missing sample (DESIGN §2's strict rule).
+    /// Whether the terms ending in [next_term, k1) touch no missing sample (docs/design.md §2's strict rule).
     bool clean(const PhaseLevel& lv, bool phase, std::int64_t k1) const {
         const std::int64_t i0 = next_term - 2 * step;
         return phase ? lv.last_nan < i0 : (lv.g.empty() || lv.gaps_at(k1 - 1) == lv.gaps_at(i0));

@@ -67,7 +67,7 @@ struct PhaseSeries {
 
     /// Whether the term that uses the phase points first, first+step, …, first+span (a second difference
     /// has span = 2·step) touches only valid samples. Rate data: every y between the end points;
-    /// phase data: the points themselves (DESIGN §2 gap rule).
+    /// phase data: the points themselves (docs/design.md §2 gap rule).
     bool term_valid(std::int64_t first, std::int64_t step, std::int64_t span) const {
         if (!has_gaps()) return true;
         if (kind == DataKind::rate) return gaps_until(first + span) == gaps_until(first);
@@ -324,7 +324,7 @@ PhaseSeries<Acc> make_phase_series(const Eigen::DenseBase<Derived>& data, double
     const Acc total = sum.value();
     s.missing = n - valid;
     if (valid == 0) throw_invalid_argument("every sample is missing (NaN)");
-    // Removing the mean first makes every result independent of a constant offset (DESIGN §2).
+    // Removing the mean first makes every result independent of a constant offset (docs/design.md §2).
     const Acc mean = total / static_cast<Acc>(valid);
 
     s.x = WorkBuffer<Acc>(static_cast<std::size_t>(points));

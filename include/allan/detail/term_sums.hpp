@@ -3,7 +3,7 @@
 /// The sums of squared terms behind every statistic, on the working phase series: second and third
 /// differences (Allan, Hadamard), range sums of second differences (modified Allan) and the series
 /// extended by reflection (total). Each is O(N) per cluster size m, and each skips any term that touches a
-/// missing sample (DESIGN §2).
+/// missing sample (docs/design.md §2).
 
 #include <allan/detail/compensated_sum.hpp>
 #include <allan/detail/phase_series.hpp>

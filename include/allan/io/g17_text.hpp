@@ -2,7 +2,7 @@
 /// @file
 /// A double as printf's "%.17g" (17 significant digits: every double reads back exactly), the bytes of
 /// std::to_chars(first, last, v, std::chars_format::general, 17) for every double, at several times its
-/// speed: `allan simulate` writes its text with it (DESIGN §4). Header-only; where the compiler has no
+/// speed: `allan simulate` writes its text with it (docs/design.md §4). Header-only; where the compiler has no
 /// 128-bit integers or the machine is big-endian, it is std::to_chars itself.
 
 #include <charconv>

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Files written whole or not at all (DESIGN §2, never harm an input; compiled, target allan::io): the
+/// Files written whole or not at all (docs/design.md §2, never harm an input; compiled, target allan::io): the
 /// text goes to a temporary file beside the path and is renamed over it only once complete, so a failed
 /// run leaves the old file. The command and write_svg (report/svg_plot.hpp) write through it.
 
