@@ -10,15 +10,17 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <unistd.h>
 
 namespace {
 
-// A file of n values at /tmp, written once per size; its bytes in `bytes`.
+// A file of n values in the system's temporary folder, written once per size; its bytes in `bytes`.
 std::string series_file(std::int64_t n, bool text, std::int64_t& bytes) {
-    const std::string path = "/tmp/allan_io_benchmark_" + std::to_string(getpid()) + "_" + std::to_string(n) + (text ? ".txt" : ".f64");
+    const std::string path = (std::filesystem::temp_directory_path() / ("allan_io_benchmark_" + std::to_string(getpid()) + "_" +
+                                                                        std::to_string(n) + (text ? ".txt" : ".f64"))).string();
     std::string data;
     char line[40];
     for (std::int64_t i = 0; i < n; ++i) {

@@ -7,6 +7,7 @@
 #include <allan/io/solution_reader.hpp>
 #include <allan/model_spec.hpp>
 #include <allan/parallel.hpp>
+#include <allan/simulate.hpp>
 #include <allan/variance.hpp>
 
 #include "support/matchers.hpp"
@@ -542,6 +543,43 @@ TEST(Fit, ConstantSeriesSaysSoInsteadOfFailingOnStartingValues) {
             ADD_FAILURE() << "a zero curve fitted";
         } catch (const allan::invalid_argument& e) {
             EXPECT_NE(std::string(e.what()).find("the series is constant"), std::string::npos) << e.what();
+        }
+    }
+}
+
+// FitOptions::max_gm bounds the Gauss–Markov terms fit_auto may add (the deprecated three-argument form
+// sets it), and each fitted parameter names its term's position in the model.
+TEST(FitAuto, MaxGmBoundsTheGaussMarkovTermsAndParametersIndexTheirTerm) {
+    const Model truth = allan::parse_model("white(N=0.02) + gm(tc=5, sigma=0.05) + gm(tc=2000, sigma=0.05)");
+    const Eigen::VectorXd y = allan::simulate(truth, 1.0, 200000, 7);
+    const Curve c = allan::overlapping_avar(y, 1.0, TauGrid::per_decade(10));
+    auto gm_terms = [](const FitResult& r) {
+        return std::count_if(r.model.terms.begin(), r.model.terms.end(),
+                             [](const allan::Term& t) { return allan::term_name(t) == "gm"; });
+    };
+    for (int max_gm : {0, 1, 3}) {
+        SCOPED_TRACE("max_gm = " + std::to_string(max_gm));
+        FitOptions o;
+        o.tau0 = 1;
+        o.max_gm = max_gm;
+        const FitResult r = allan::fit_auto(c, o);
+        EXPECT_LE(gm_terms(r), max_gm);
+        if (max_gm == 3) EXPECT_EQ(gm_terms(r), 2) << allan::to_string(r.model);  // both humps, far apart
+        std::size_t previous = 0;
+        for (const allan::FittedParameter& p : r.parameters) {
+            ASSERT_LT(p.term_index, r.model.terms.size());
+            EXPECT_EQ(allan::term_name(r.model.terms[p.term_index]), p.term);
+            EXPECT_GE(p.term_index, previous);
+            previous = p.term_index;
+        }
+        if (max_gm == 1) {
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
+            FitOptions other = o;
+            other.max_gm = 3;  // the third argument overrides it
+            const FitResult old_form = allan::fit_auto(c, other, 1);
+#pragma GCC diagnostic pop
+            EXPECT_EQ(allan::to_string(old_form.model), allan::to_string(r.model));
         }
     }
 }

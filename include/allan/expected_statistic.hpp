@@ -39,6 +39,7 @@
 
 #include <allan/curve.hpp>
 #include <allan/detail/compensated_sum.hpp>
+#include <allan/detail/math_constants.hpp>
 #include <allan/error.hpp>
 #include <allan/models.hpp>
 
@@ -77,7 +78,6 @@ inline bool has_expected_statistic(Statistic stat) {
 
 namespace detail::expected {
 
-constexpr double pi = 3.141592653589793;
 
 /// The three filters behind the six statistics (adev/oadev share one expectation, as do hdev/ohdev, and
 /// tdev is mdev times (mτ0)²/3).

@@ -70,7 +70,7 @@ struct FitOptions {
     int bootstrap = 0;        ///< parametric bootstrap replicas for the sd (0: Gauss–Newton, understated)
     std::uint64_t seed = 1;   ///< seed of the bootstrap series
     double min_edf = 3;       ///< points with fewer equivalent degrees of freedom are left out
-    int max_reweightings = 20;  ///< unused: the weights are fixed from the data (kept for source compatibility)
+    int max_gm = 3;           ///< most 1st-order Gauss–Markov terms fit_auto tries
     /// Called after each bootstrap replica with (replicas done, replicas in all), e.g. to show progress.
     std::function<void(int, int)> on_bootstrap_replica;
     /// The data are quantised in steps of this [data unit] (resolution.hpp); > 0: fit_auto tries `quant`
@@ -87,6 +87,7 @@ struct FittedParameter {
     ParameterRole role = ParameterRole::amplitude;  ///< amplitudes scale with the data unit, times and frequencies do not
     bool identifiable = true;  ///< false when the sd is unknown or exceeds the value
     std::string note;          ///< why the sd is unknown or the parameter not identifiable; "" otherwise
+    std::size_t term_index = 0;  ///< the position of its term in FitResult::model.terms
 };
 
 struct FitResult {
@@ -687,7 +688,8 @@ inline FitResult fit(const Curve& curve, const Model& start, const FitOptions& o
     }
 
     Eigen::Index i = 0;
-    for (Term& t : result.model.terms) {
+    for (std::size_t term_index = 0; term_index < result.model.terms.size(); ++term_index) {
+        Term& t = result.model.terms[term_index];
         const std::size_t first = result.parameters.size();
         for (const df::FreeParameter& p : df::free_parameters(t)) {
             FittedParameter fp{term_name(t), p.name, *p.value, std::abs(*p.value) * log_sd(i), p.role, true, ""};  // delta method on ln p
@@ -705,6 +707,7 @@ inline FitResult fit(const Curve& curve, const Model& start, const FitOptions& o
                 fp.note = "sd exceeds the value";
             }
             fp.identifiable = fp.note.empty();
+            fp.term_index = term_index;
             result.parameters.push_back(fp);
             ++i;
         }
@@ -867,7 +870,7 @@ void first_accepted(std::size_t count, Try&& try_one, Judge&& judge) {
 }  // namespace detail::fitting
 
 /// Chooses the structure as well (`allan fit --model auto`): forward selection from the best single term,
-/// adding at each step the term (white, flicker, rw, one more GM up to `max_gm`; gm2, ramp and quant only where
+/// adding at each step the term (white, flicker, rw, one more GM up to FitOptions::max_gm; gm2, ramp and quant only where
 /// the curve shows their slopes, CandidateGate; quant also for quantised data, FitOptions::quantum) that
 /// lowers the criterion cost + ln(points)·parameters (BIC-like; the cost is a χ² of correlated points, so
 /// the penalty is deliberately strong), until no addition lowers it; a term that ends at the edge of its
@@ -875,8 +878,9 @@ void first_accepted(std::size_t count, Try&& try_one, Judge&& judge) {
 /// walk for a GM, a ramp for a gm2 — judged at a gm2's peak τ) and the structure refitted; then a backward pass drops any term whose removal does not raise the
 /// criterion, and an exchange pass replaces any term by another candidate where that lowers the criterion.
 /// The result is fitted as fit() does.
-inline FitResult fit_auto(const Curve& curve, const FitOptions& options = {}, int max_gm = 3) {
+inline FitResult fit_auto(const Curve& curve, const FitOptions& options = {}) {
     namespace df = detail::fitting;
+    const int max_gm = options.max_gm;
     df::check_statistic(curve, options.tau0);
     df::require_varying_curve(curve);
     const std::vector<df::Point> points = df::usable_points(curve, options.min_edf);
@@ -1005,6 +1009,13 @@ inline FitResult fit_auto(const Curve& curve, const FitOptions& options = {}, in
     result.selection = std::move(selection);
     result.notes = std::move(notes);
     return result;
+}
+
+/// The earlier form, with the GM limit beside the options.
+[[deprecated("set FitOptions::max_gm")]] inline FitResult fit_auto(const Curve& curve, const FitOptions& options, int max_gm) {
+    FitOptions with_limit = options;
+    with_limit.max_gm = max_gm;
+    return fit_auto(curve, with_limit);
 }
 
 }  // namespace allan

@@ -49,6 +49,7 @@
 /// (1978) for Φ, Qd; Maybeck, Stochastic Models, Estimation and Control, vol. 1 (1979), ch. 4 (shaping
 /// filters, state augmentation). tests/kalman_test.cpp checks every closed form against Van Loan's.
 
+#include <allan/detail/math_constants.hpp>
 #include <allan/detail/non_negative_least_squares.hpp>
 #include <allan/error.hpp>
 #include <allan/model_spec.hpp>
@@ -143,7 +144,6 @@ struct StateSpaceModel {
 
 namespace detail::kalman {
 
-constexpr double pi = 3.141592653589793;
 constexpr double two_decades = 100.0;
 /// Relative slack on "hi >= 100·lo" and "lo >= dt", so that a band typed as 1,100 passes.
 constexpr double band_slack = 1e-12;
@@ -273,13 +273,13 @@ inline StateBlock state_block(const Sinusoid& t, double dt, std::size_t term = 0
     detail::models::check(t);
     detail::kalman::check_step(dt);
     StateBlock b = detail::kalman::empty_block(term, 2);
-    const double omega = 2.0 * detail::kalman::pi * t.f0;
+    const double omega = 2.0 * detail::pi * t.f0;
     Eigen::MatrixXd F(2, 2);
     F << 0, omega, -omega, 0;
     b.continuous = detail::kalman::continuous_form(F, Eigen::MatrixXd::Identity(2, 2), Eigen::MatrixXd::Zero(2, 2));
     // θ reduced by whole cycles first, so that it keeps its accuracy when f0·dt is large.
     const double cycles = t.f0 * dt - std::nearbyint(t.f0 * dt);
-    const double theta = 2.0 * detail::kalman::pi * cycles;
+    const double theta = 2.0 * detail::pi * cycles;
     b.Phi << std::cos(theta), std::sin(theta), -std::sin(theta), std::cos(theta);
     b.P0 = 0.5 * t.A * t.A * Eigen::MatrixXd::Identity(2, 2);
     b.H(0) = 1;

@@ -24,6 +24,7 @@
 /// Every psd is the continuous-time PSD G whose Allan integral σ²(τ) = 2∫₀^∞ G(f)·sin⁴(πfτ)/(πfτ)² df
 /// gives avar (quantization: exactly at τ = m·τ0). Bad arguments throw allan::invalid_argument.
 
+#include <allan/detail/math_constants.hpp>
 #include <allan/error.hpp>
 
 #include <algorithm>
@@ -41,7 +42,6 @@ namespace allan {
 
 namespace detail::models {
 
-constexpr double pi = 3.141592653589793;
 
 inline std::string number(double x) {
     std::ostringstream os;
@@ -226,7 +226,7 @@ void check(const T& t, const char* prefix = "") {
 /// sin(π·t), reduced to |t| <= 1/2 first so that a large t (many periods) keeps its accuracy.
 inline double sin_pi(double t) {
     const double r = t - std::nearbyint(t);
-    return std::sin(3.141592653589793 * r);
+    return std::sin(pi * r);
 }
 
 /// e^z − 1 without cancellation for small |z|, real or complex (std has no complex expm1).
@@ -471,7 +471,7 @@ inline double avar(const WhiteNoise& t, double tau) {
 inline double avar(const FlickerNoise& t, double tau) {
     detail::models::check(t);
     detail::models::check_tau(tau, "avar");
-    return 2.0 * t.B * t.B * 0.69314718055994531 / 3.141592653589793;
+    return 2.0 * t.B * t.B * detail::ln2 / detail::pi;
 }
 
 /// K²τ/3. IEEE Std 952-1997 Annex C (rate random walk); Niu et al. 2013, Table 1.
@@ -518,7 +518,7 @@ inline double avar(const Sinusoid& t, double tau) {
     detail::models::check(t);
     detail::models::check_tau(tau, "avar");
     if (t.f0 == 0) return 0;
-    const double s = detail::models::sin_pi(t.f0 * tau), x = 3.141592653589793 * t.f0 * tau;
+    const double s = detail::models::sin_pi(t.f0 * tau), x = detail::pi * t.f0 * tau;
     return t.A * t.A * (s * s) * (s * s) / (x * x);
 }
 
@@ -588,7 +588,7 @@ inline double avar_discrete(const FlickerNoise& t, std::int64_t m, double tau0) 
     detail::models::check(t);
     detail::models::check_cluster(m, tau0, "avar_discrete");
     if (m > detail::models::kasdin_largest_m) return avar(t, static_cast<double>(m) * tau0);
-    return 2 * t.B * t.B / (detail::models::pi * static_cast<double>(m * m)) * detail::models::kasdin_flicker_integral(m);
+    return 2 * t.B * t.B / (detail::pi * static_cast<double>(m * m)) * detail::models::kasdin_flicker_integral(m);
 }
 
 /// K²τ0(2m² + 1)/(6m), the sampled random walk with increments of variance K²τ0 (docs/design.md §3).
@@ -654,7 +654,7 @@ inline double psd(const WhiteNoise& t, double f) {
 inline double psd(const FlickerNoise& t, double f) {
     detail::models::check(t);
     detail::models::check_frequency(f, "psd");
-    return t.B * t.B / (3.141592653589793 * f);
+    return t.B * t.B / (detail::pi * f);
 }
 
 /// 2K²/(2πf)². IEEE Std 952-1997 Annex C (docs/design.md §2).

@@ -43,6 +43,7 @@
 
 #include <allan/curve.hpp>
 #include <allan/detail/lag1_sums.hpp>
+#include <allan/detail/math_constants.hpp>
 #include <allan/detail/modified_scan.hpp>
 #include <allan/detail/phase_series.hpp>
 #include <allan/detail/prefix_sum.hpp>
@@ -161,7 +162,6 @@ inline double b1_expected(double n, int mu) {
 /// R(n) = MVAR/AVAR expected for white PM (1/m) and flicker PM (f_h = 1/(2τ0)) (SP 1065 §5.5.3, Table 5 forms).
 inline double rn_expected_white_pm(double m) { return 1.0 / m; }
 inline double rn_expected_flicker_pm(double m) {
-    const double pi = 3.14159265358979323846;
     const double avar = (1.038 + 3.0 * std::log(2.0 * pi * 0.5 * m)) / (4.0 * pi * pi);
     const double mvar = 3.0 * std::log(256.0 / 27.0) / (8.0 * pi * pi);
     return mvar / avar;

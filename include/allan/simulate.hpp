@@ -18,6 +18,7 @@
 ///              (Cholesky), stationary start x_0 = σ·n, x'_0 = ω₀σ·n'; y_k = x_k
 /// n_k are standard normal deviates (detail/normal_generator.hpp).
 
+#include <allan/detail/math_constants.hpp>
 #include <allan/detail/normal_generator.hpp>
 #include <allan/error.hpp>
 #include <allan/models.hpp>
@@ -65,7 +66,7 @@ inline std::vector<std::complex<double>> flicker_transfer(std::int64_t L) {
     for (std::int64_t k = 1; k <= L / 2; ++k) {
         const double omega = 6.283185307179586 * static_cast<double>(k) / Ld;
         // = (2 sin(ω/2))^{−1/2}·e^{−i(π−ω)/4}, the principal branch for 0 < ω <= π.
-        const double r = 1.0 / std::sqrt(2.0 * std::sin(0.5 * omega)), theta = -0.25 * (3.141592653589793 - omega);
+        const double r = 1.0 / std::sqrt(2.0 * std::sin(0.5 * omega)), theta = -0.25 * (detail::pi - omega);
         h[static_cast<std::size_t>(k)] = {r * std::cos(theta), r * std::sin(theta)};
     }
     return h;
@@ -87,7 +88,7 @@ struct FourStepTables {
                 (n1 <= n2 ? n1 : n2) *= p;
             }
         if (M < 4096) n1 = 1, n2 = M;  // small: one transform
-        const double pi = 3.141592653589793, Md = static_cast<double>(M);
+        const double Md = static_cast<double>(M);
         pack.resize(static_cast<std::size_t>(M / 2 + 1));
         for (std::int64_t k = 1; k <= M / 2; ++k) {  // i·e^{iπk/M} (Eigen's conj of its real twiddle)
             const double a = pi * static_cast<double>(k) / Md;

@@ -11,6 +11,7 @@
 /// allan::invalid_argument (saying which point and why) otherwise.
 
 #include <allan/curve.hpp>
+#include <allan/detail/math_constants.hpp>
 #include <allan/error.hpp>
 
 #include <algorithm>
@@ -145,7 +146,7 @@ inline std::vector<double> estimate_correlation(Statistic stat, const std::vecto
     const double nodes_d = std::min(4.0 * m_max + 256.0, 4194304.0);
     const auto nodes = static_cast<std::int64_t>(nodes_d);
     std::vector<double> cov(k * k, 0.0), h(k);
-    const double step = 3.141592653589793 / static_cast<double>(nodes);
+    const double step = detail::pi / static_cast<double>(nodes);
     for (std::int64_t q = 0; q < nodes; ++q) {
         const double omega = (static_cast<double>(q) + 0.5) * step;
         const double s = std::pow(2.0 * std::sin(0.5 * omega), alpha);
