@@ -564,7 +564,9 @@ TEST(FitAuto, MaxGmBoundsTheGaussMarkovTermsAndParametersIndexTheirTerm) {
         o.max_gm = max_gm;
         const FitResult r = allan::fit_auto(c, o);
         EXPECT_LE(gm_terms(r), max_gm);
-        if (max_gm == 3) EXPECT_EQ(gm_terms(r), 2) << allan::to_string(r.model);  // both humps, far apart
+        if (max_gm == 3) {
+            EXPECT_EQ(gm_terms(r), 2) << allan::to_string(r.model);  // both humps, far apart
+        }
         std::size_t previous = 0;
         for (const allan::FittedParameter& p : r.parameters) {
             ASSERT_LT(p.term_index, r.model.terms.size());
