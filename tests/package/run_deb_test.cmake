@@ -3,13 +3,7 @@
 # declares its dependencies, and that the packaged command prints its version.
 # Inputs: ALLAN_BINARY_DIR, ALLAN_SCRATCH_DIR, ALLAN_VERSION, ALLAN_CPACK, ALLAN_DPKG_DEB.
 
-function(run out_var)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "failed (${rc}): ${ARGN}\n${out}\n${err}")
-  endif()
-  set(${out_var} "${out}" PARENT_SCOPE)
-endfunction()
+include("${CMAKE_CURRENT_LIST_DIR}/checked_run.cmake")
 
 # Each path (a regular expression, after the package's root) must be a line of LISTING.
 function(expect_contents what listing)
@@ -28,7 +22,7 @@ endfunction()
 file(REMOVE_RECURSE "${ALLAN_SCRATCH_DIR}")
 file(MAKE_DIRECTORY "${ALLAN_SCRATCH_DIR}")
 foreach(generator IN ITEMS DEB TGZ)
-  run(out ${CMAKE_COMMAND} -E chdir "${ALLAN_SCRATCH_DIR}"
+  checked_run(out ${CMAKE_COMMAND} -E chdir "${ALLAN_SCRATCH_DIR}"
           ${ALLAN_CPACK} -G ${generator} --config "${ALLAN_BINARY_DIR}/CPackConfig.cmake" -B "${ALLAN_SCRATCH_DIR}")
   message(STATUS "${out}")
 endforeach()
@@ -42,14 +36,14 @@ if(NOT debs EQUAL 1 OR NOT tgzs EQUAL 1)
 endif()
 
 # dpkg-deb -c prints `ls -l`-like lines ending in ./usr/...; keep the paths.
-run(listing ${ALLAN_DPKG_DEB} -c "${deb}")
+checked_run(listing ${ALLAN_DPKG_DEB} -c "${deb}")
 string(REGEX REPLACE "[^\n]* \\./" "./" listing "${listing}")
 expect_contents(".deb" "${listing}")
-run(tar_listing ${CMAKE_COMMAND} -E tar tzf "${tgz}")
+checked_run(tar_listing ${CMAKE_COMMAND} -E tar tzf "${tgz}")
 expect_contents(".tar.gz" "${tar_listing}")
 
-run(version_field ${ALLAN_DPKG_DEB} -f "${deb}" Version)
-run(depends ${ALLAN_DPKG_DEB} -f "${deb}" Depends)
+checked_run(version_field ${ALLAN_DPKG_DEB} -f "${deb}" Version)
+checked_run(depends ${ALLAN_DPKG_DEB} -f "${deb}" Depends)
 message(STATUS "Version: ${version_field}Depends: ${depends}")
 string(STRIP "${version_field}" version_field)
 if(NOT version_field STREQUAL ALLAN_VERSION)
@@ -65,9 +59,9 @@ endforeach()
 
 # The packaged command itself runs and says its version.
 set(root "${ALLAN_SCRATCH_DIR}/root")
-run(out ${ALLAN_DPKG_DEB} -x "${deb}" "${root}")
+checked_run(out ${ALLAN_DPKG_DEB} -x "${deb}" "${root}")
 file(GLOB_RECURSE command "${root}/*/bin/allan")
-run(printed ${command} --version)
+checked_run(printed ${command} --version)
 if(NOT printed STREQUAL "allan ${ALLAN_VERSION}\n")
   message(FATAL_ERROR "the packaged allan --version printed '${printed}'")
 endif()

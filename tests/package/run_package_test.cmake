@@ -10,11 +10,9 @@
 # installed), ALLAN_CONSUMER_FLAGS (compile and link flags, may be empty),
 # ALLAN_CXX_COMPILER and ALLAN_PKG_CONFIG (pkgconfig step).
 
+include("${CMAKE_CURRENT_LIST_DIR}/checked_run.cmake")
 function(step)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "failed (${rc}): ${ARGN}\n${out}\n${err}")
-  endif()
+  checked_run(out ${ARGN})
   message(STATUS "${out}")
 endfunction()
 
