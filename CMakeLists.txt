@@ -14,7 +14,7 @@ include(allan_sanitizers)
 # allan builds only the two libraries: no command, tests, examples or install rules unless asked for.
 option(ALLAN_BUILD_BENCHMARKS "Build the Google Benchmark programs" OFF)
 option(ALLAN_BUILD_EXAMPLES "Build the example programs" ${PROJECT_IS_TOP_LEVEL})
-option(ALLAN_BUILD_CLI "Build the allan command (needs CLI11 and nlohmann-json)" ${PROJECT_IS_TOP_LEVEL})
+option(ALLAN_BUILD_CLI "Build the allan command (needs CLI11)" ${PROJECT_IS_TOP_LEVEL})
 option(ALLAN_INSTALL "Add allan's install rules (headers, libraries, command, CMake and pkg-config files)"
        ${PROJECT_IS_TOP_LEVEL})
 
@@ -27,6 +27,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)  # header-only Boost.Math: chi-square quantiles
 find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)  # allan/parallel.hpp
+find_package(nlohmann_json 3.10 REQUIRED)  # header-only, inside allan_io (to_json) and the command
 # cmake/FindGeographicLib.cmake: GeographicLib's config package if installed, else the header and library
 # (Debian ships no config package); either way the imported target GeographicLib::GeographicLib. Put
 # first, so that a parent project's own FindGeographicLib (one setting only variables) is not taken.
@@ -39,14 +40,56 @@ set(CMAKE_MODULE_PATH "${allan_saved_module_path}")
 set(ALLAN_GENERATED_INCLUDE_DIR "${PROJECT_BINARY_DIR}/include")
 configure_file(cmake/version.hpp.in "${ALLAN_GENERATED_INCLUDE_DIR}/allan/version.hpp" @ONLY)
 
-# --- allan::allan: the header-only kernels -------------------------------------------------------
-add_library(allan INTERFACE)
+# Both libraries are static by default, shared with BUILD_SHARED_LIBS=ON. Before 1.0 a minor version may
+# break the ABI, so the soname carries major.minor (liballan.so.0.1) until then.
+if(PROJECT_VERSION_MAJOR EQUAL 0)
+  set(ALLAN_SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+else()
+  set(ALLAN_SOVERSION ${PROJECT_VERSION_MAJOR})
+endif()
+
+# --- allan::allan: the kernels (templates, in the headers) and the compiled numerics -------------------
+# The Allan-variance kernels stay templates in the headers; the fit, the models, Kalman, PSD, the simulator,
+# EDF tables and chi-square quantiles are compiled once here, so that including <allan/allan.hpp> costs
+# little more than <Eigen/Dense> (benchmarks/README.md, "Compile cost").
+add_library(allan
+  src/core/confidence.cpp
+  src/core/curve_builder.cpp
+  src/core/edf.cpp
+  src/core/expected_statistic.cpp
+  src/core/fit.cpp
+  src/core/fit_check.cpp
+  src/core/kalman.cpp
+  src/core/model_spec.cpp
+  src/core/modified_scan.cpp
+  src/core/models.cpp
+  src/core/noise_id.cpp
+  src/core/non_negative_least_squares.cpp
+  src/core/psd.cpp
+  src/core/read_off.cpp
+  src/core/resolution.cpp
+  src/core/simd_kernels.cpp
+  src/core/simulate.cpp
+  src/core/slopes.cpp
+  src/core/term_traits.cpp
+  src/core/theo.cpp
+  src/core/theo1_tables.cpp
+)
 add_library(allan::allan ALIAS allan)
-target_include_directories(allan INTERFACE "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>"
-                                           "$<BUILD_INTERFACE:${ALLAN_GENERATED_INCLUDE_DIR}>"
-                                           "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
-target_compile_features(allan INTERFACE cxx_std_17)
-target_link_libraries(allan INTERFACE Eigen3::Eigen Boost::headers Threads::Threads)
+set_target_properties(allan PROPERTIES POSITION_INDEPENDENT_CODE ON VERSION ${PROJECT_VERSION} SOVERSION ${ALLAN_SOVERSION})
+target_include_directories(allan PUBLIC "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>"
+                                        "$<BUILD_INTERFACE:${ALLAN_GENERATED_INCLUDE_DIR}>"
+                                        "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
+target_compile_features(allan PUBLIC cxx_std_17)
+# Boost.Math (chi-square quantiles, digamma) is used only inside the library: header-only, so nothing of it
+# is linked or exported, and a consumer needs only Eigen.
+target_link_libraries(allan PUBLIC Eigen3::Eigen Threads::Threads PRIVATE $<BUILD_INTERFACE:Boost::headers>)
+allan_target_warnings(allan)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  # Its code was in the headers, which pass a consumer's -Wsign-conversion (tests/strict_headers): kept so.
+  target_compile_options(allan PRIVATE -Wsign-conversion)
+endif()
+allan_target_sanitizers(allan)
 
 # --- allan::io: the compiled readers ---------------------------------------------------------------
 add_library(allan_io
@@ -55,9 +98,11 @@ add_library(allan_io
   src/io/geodesy.cpp
   src/io/gnss_errors.cpp
   src/io/gsi_coordinates.cpp
+  src/io/json_pieces.cpp
   src/io/nmea.cpp
   src/io/output_file.cpp
   src/io/pbo_pos.cpp
+  src/io/results.cpp
   src/io/rtklib_pos.cpp
   src/io/solution_reader.cpp
   src/io/text_series.cpp
@@ -66,13 +111,6 @@ add_library(allan_io
   src/report/svg_plot.cpp
 )
 add_library(allan::io ALIAS allan_io)
-# Static by default, shared with BUILD_SHARED_LIBS=ON. Before 1.0 a minor version may break the ABI, so
-# the soname carries major.minor (liballan_io.so.0.1) until then.
-if(PROJECT_VERSION_MAJOR EQUAL 0)
-  set(ALLAN_SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
-else()
-  set(ALLAN_SOVERSION ${PROJECT_VERSION_MAJOR})
-endif()
 set_target_properties(allan_io PROPERTIES EXPORT_NAME io OUTPUT_NAME allan_io POSITION_INDEPENDENT_CODE ON
                                           VERSION ${PROJECT_VERSION} SOVERSION ${ALLAN_SOVERSION})
 # <allan/io/export.hpp>: ALLAN_IO_EXPORT for declarations of a shared allan_io (ALLAN_IO_STATIC_DEFINE when static).
@@ -82,22 +120,23 @@ get_target_property(allan_io_type allan_io TYPE)
 if(allan_io_type STREQUAL "STATIC_LIBRARY")
   target_compile_definitions(allan_io PUBLIC ALLAN_IO_STATIC_DEFINE)
 endif()
-target_link_libraries(allan_io PUBLIC allan::allan PRIVATE ZLIB::ZLIB GeographicLib::GeographicLib)
+target_link_libraries(allan_io PUBLIC allan::allan PRIVATE ZLIB::ZLIB GeographicLib::GeographicLib
+                                                          $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 allan_target_warnings(allan_io)
 allan_target_sanitizers(allan_io)
 
 # --- the allan command ----------------------------------------------------------------------------
 if(ALLAN_BUILD_CLI)
   find_package(CLI11 REQUIRED)
-  find_package(nlohmann_json 3.10 REQUIRED)
   add_executable(allan_cli src/cli/main.cpp src/cli/dev_command.cpp src/cli/errors_command.cpp src/cli/model_command.cpp
                            src/cli/series_input.cpp src/cli/fit_command.cpp src/cli/psd_command.cpp
                            src/cli/json_output.cpp src/cli/solution_options.cpp src/cli/analyze_command.cpp
                            src/cli/kalman_command.cpp src/cli/gap_options.cpp src/cli/output_file.cpp
                            src/cli/tau_options.cpp src/cli/statistic_option.cpp
-                           src/cli/stream_input.cpp)
+                           src/cli/stream_input.cpp src/cli/fit_options.cpp)
   set_target_properties(allan_cli PROPERTIES OUTPUT_NAME allan)
   target_link_libraries(allan_cli PRIVATE allan::allan allan::io CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_include_directories(allan_cli PRIVATE src)  # io/json_pieces.hpp, the JSON it shares with allan_io
   allan_target_warnings(allan_cli)
   allan_target_sanitizers(allan_cli)
   if(ALLAN_INSTALL)
@@ -124,7 +163,10 @@ endif()
 # (cmake/allanConfig.cmake.in loads allanIoTargets.cmake only when zlib and GeographicLib are found).
 if(ALLAN_INSTALL)
   install(DIRECTORY include/ "${ALLAN_GENERATED_INCLUDE_DIR}/" DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-  install(TARGETS allan EXPORT allanTargets)
+  install(TARGETS allan EXPORT allanTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   install(TARGETS allan_io EXPORT allanIoTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
@@ -134,7 +176,7 @@ if(ALLAN_INSTALL)
   install(EXPORT allanIoTargets NAMESPACE allan:: DESTINATION ${ALLAN_CMAKE_DIR})
   configure_package_config_file(cmake/allanConfig.cmake.in "${PROJECT_BINARY_DIR}/allanConfig.cmake"
                                 INSTALL_DESTINATION ${ALLAN_CMAKE_DIR})
-  # Not ARCH_INDEPENDENT: liballan_io is compiled for one architecture. Before 1.0 only the same minor
+  # Not ARCH_INDEPENDENT: liballan and liballan_io are compiled for one architecture. Before 1.0 only the same minor
   # version is compatible (0.2 may break 0.1's interface).
   if(PROJECT_VERSION_MAJOR EQUAL 0)
     set(allan_compatibility SameMinorVersion)
@@ -176,6 +218,22 @@ endif()
 # --- packages: cpack -G DEB / -G TGZ from the build folder (the `package` workflow preset) ----------
 if(PROJECT_IS_TOP_LEVEL AND ALLAN_INSTALL)
   include(cmake/allan_cpack.cmake)
+endif()
+
+# --- the API reference: `cmake --build BUILD --target docs` (with doxygen; BUILD/docs/html/index.html) -----
+if(PROJECT_IS_TOP_LEVEL)
+  find_package(Doxygen QUIET)
+  if(TARGET Doxygen::doxygen)
+    set(ALLAN_DOCS_OUTPUT "${PROJECT_BINARY_DIR}/docs")
+    set(ALLAN_DOCS_WARN_AS_ERROR NO)
+    configure_file(docs/Doxyfile.in "${PROJECT_BINARY_DIR}/Doxyfile" @ONLY)
+    # The same with every warning an error, for the docs_api_reference test.
+    set(ALLAN_DOCS_OUTPUT "${PROJECT_BINARY_DIR}/docs_check")
+    set(ALLAN_DOCS_WARN_AS_ERROR FAIL_ON_WARNINGS)
+    configure_file(docs/Doxyfile.in "${PROJECT_BINARY_DIR}/Doxyfile.check" @ONLY)
+    add_custom_target(docs COMMAND Doxygen::doxygen "${PROJECT_BINARY_DIR}/Doxyfile"
+                      COMMENT "doxygen: the API reference in ${PROJECT_BINARY_DIR}/docs/html" VERBATIM)
+  endif()
 endif()
 
 # --- tests, benchmarks, examples: only when allan is the top-level project -----------------------

@@ -3,7 +3,7 @@ find_package(benchmark REQUIRED)
 # One Google Benchmark program per module: NAME_benchmark.cpp.
 function(allan_add_benchmark name)
   add_executable(${name}_benchmark ${name}_benchmark.cpp)
-  target_link_libraries(${name}_benchmark PRIVATE allan::allan benchmark::benchmark)
+  target_link_libraries(${name}_benchmark PRIVATE allan::allan Boost::headers benchmark::benchmark)
   allan_target_warnings(${name}_benchmark)
 endfunction()
 

@@ -5,6 +5,7 @@
 // Reproduce: cmake --workflow --preset bench && build/bench/benchmarks/simulate_benchmark
 
 #include <allan/io/g17_text.hpp>
+#include <allan/detail/simulation_terms.hpp>
 #include <allan/simulate.hpp>
 
 #include <benchmark/benchmark.h>

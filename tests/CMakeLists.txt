@@ -4,7 +4,8 @@ set(ALLAN_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 function(allan_add_test name)
   add_executable(${name} ${name}.cpp ${ARGN})
-  target_link_libraries(${name} PRIVATE allan::allan allan::io GTest::gtest GTest::gtest_main)
+  # Boost.Math: the tests' own reference quantiles and special functions (liballan keeps it private).
+  target_link_libraries(${name} PRIVATE allan::allan allan::io Boost::headers GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
   target_compile_definitions(${name} PRIVATE ALLAN_TEST_DATA_DIR="${ALLAN_TEST_DATA_DIR}"
                                              ALLAN_EXAMPLE_DATA_DIR="${PROJECT_SOURCE_DIR}/examples/data")
@@ -17,6 +18,7 @@ include(GoogleTest)
 allan_add_test(tau_grid_test)
 allan_add_test(variance_test)
 allan_add_test(text_series_test)
+allan_add_test(text_series_header_test)
 allan_add_test(binary_series_test)
 allan_add_test(g17_text_test)
 allan_add_test(edf_test)
@@ -52,6 +54,11 @@ allan_add_test(resolution_test)
 allan_add_test(theo_test)
 allan_add_test(time_error_test)
 allan_add_test(online_allan_test)
+# Series held in a std::vector, behind a pointer, in a std::span (C++20) or in a matrix's columns.
+allan_add_test(series_inputs_test)
+set_target_properties(series_inputs_test PROPERTIES CXX_STANDARD 20 CXX_STANDARD_REQUIRED ON)
+allan_add_test(results_output_test)
+target_link_libraries(results_output_test PRIVATE nlohmann_json::nlohmann_json)
 # The SIMD dispatch (simd.hpp) and the threaded kernels: every path, 1 to 8 threads.
 allan_add_test(simd_test)
 
@@ -110,12 +117,14 @@ if(ALLAN_BUILD_CLI)
   allan_add_cli_test(cli_binary_test nlohmann_json::nlohmann_json)
   # The global --threads option: byte-identical outputs for any count, bad counts refused.
   allan_add_cli_test(cli_threads_test)
+  # Named columns (--columns gx,gy), header lines and --skip-rows, against the numbered columns of the same file.
+  allan_add_cli_test(cli_columns_test nlohmann_json::nlohmann_json)
   add_subdirectory(cli)
 endif()
 
 # The installed package, consumed by standalone projects (tests/package) exactly as a user would: one
 # install into a scratch prefix (the fixture), then a CMake consumer of allan::allan + allan::io, a
-# header-only one on a machine without zlib and GeographicLib, and a pkg-config one.
+# allan::allan-only one on a machine without zlib and GeographicLib, and a pkg-config one.
 # A sanitized install has sanitized archives, so the consumers are then built with the same flags.
 if(ALLAN_INSTALL)
   set(consumer_flags "")
@@ -188,3 +197,11 @@ set_tests_properties(package_subproject PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 add_test(NAME docs_references
          COMMAND ${CMAKE_COMMAND} -DALLAN_SOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_references.cmake)
+# Every public header is reachable from <allan/allan.hpp>.
+add_test(NAME umbrella_header_complete
+         COMMAND ${CMAKE_COMMAND} -DALLAN_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_umbrella.cmake)
+# The API reference builds from the headers' comments without a warning (docs/Doxyfile.in).
+if(TARGET Doxygen::doxygen)
+  add_test(NAME docs_api_reference COMMAND Doxygen::doxygen "${PROJECT_BINARY_DIR}/Doxyfile.check")
+endif()

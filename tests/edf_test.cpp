@@ -39,15 +39,16 @@ using namespace allan::test;
 
 enum class Stat { adev, oadev, mdev, tdev, hdev, ohdev, totdev };
 
+// Through the Statistic overload, allan::edf, which the curves use: each Stable32 table checks it.
 double stable32_edf(Stat stat, int alpha, std::int64_t m, std::int64_t n_phase) {
     switch (stat) {
-        case Stat::adev: return allan::edf_greenhall(alpha, 2, m, n_phase, false, false);
-        case Stat::oadev: return allan::edf_greenhall(alpha, 2, m, n_phase, true, false);
-        case Stat::mdev:
-        case Stat::tdev: return allan::edf_greenhall(alpha, 2, m, n_phase, true, true);
-        case Stat::hdev: return allan::edf_greenhall(alpha, 3, m, n_phase, false, false);
-        case Stat::ohdev: return allan::edf_greenhall(alpha, 3, m, n_phase, true, false);
-        case Stat::totdev: return allan::edf_totdev(alpha, m, n_phase);
+        case Stat::adev: return allan::edf(allan::Statistic::adev, alpha, m, n_phase);
+        case Stat::oadev: return allan::edf(allan::Statistic::oadev, alpha, m, n_phase);
+        case Stat::mdev: return allan::edf(allan::Statistic::mdev, alpha, m, n_phase);
+        case Stat::tdev: return allan::edf(allan::Statistic::tdev, alpha, m, n_phase);
+        case Stat::hdev: return allan::edf(allan::Statistic::hdev, alpha, m, n_phase);
+        case Stat::ohdev: return allan::edf(allan::Statistic::ohdev, alpha, m, n_phase);
+        case Stat::totdev: return allan::edf(allan::Statistic::totdev, alpha, m, n_phase);
     }
     return 0.0;
 }
@@ -387,6 +388,13 @@ TEST(EdfArguments, GreenhallRejectsBadArguments) {
     } catch (const allan::invalid_argument& e) {
         EXPECT_NE(std::string(e.what()).find("alpha = 5"), std::string::npos) << e.what();
     }
+}
+
+TEST(EdfArguments, TheStatisticOverloadRefusesStatisticsWithoutSuchAnEdf) {
+    for (allan::Statistic stat : {allan::Statistic::theo1, allan::Statistic::theoh, allan::Statistic::mtie, allan::Statistic::tierms})
+        EXPECT_THROW(allan::edf(stat, 0, 4, 1001), allan::invalid_argument) << allan::to_string(stat);
+    // The same argument checks as the function it calls.
+    EXPECT_THROW(allan::edf(allan::Statistic::oadev, 3, 4, 1001), allan::invalid_argument);
 }
 
 TEST(EdfArguments, TotdevRejectsBadArguments) {

@@ -9,6 +9,7 @@
 
 #include "support/matchers.hpp"
 
+#include <boost/math/distributions/chi_squared.hpp>
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -2,6 +2,7 @@
 // Table 3 up-axis model over 8 seeds (statistics of the seeds, never one seed's outcome). The seeds here
 // are not the ones the estimator was tried on while it was written (1–8).
 
+#include <allan/detail/non_negative_least_squares.hpp>
 #include <allan/fit.hpp>
 #include <allan/io/gnss_errors.hpp>
 #include <allan/io/solution_reader.hpp>
@@ -98,9 +99,13 @@ TEST(Fit, MedianNearTheTruthAndBootstrapSdHonest) {
         o.seed = 1000 + static_cast<std::uint64_t>(s);
         const FitResult r = allan::fit(c, start, o);
         EXPECT_EQ(r.uncertainty, "bootstrap 20");
+        EXPECT_EQ(r.uncertainty_method, allan::UncertaintyMethod::bootstrap);
+        EXPECT_EQ(r.bootstrap_fitted, 20);
         FitOptions plain = o;
         plain.bootstrap = 0;
         const FitResult g = allan::fit(c, start, plain);
+        EXPECT_EQ(g.uncertainty_method, allan::UncertaintyMethod::gauss_newton);
+        EXPECT_EQ(g.bootstrap_fitted, 0);
         const std::vector<double> v = values_of(r), sd = values_of(r, true), gn = values_of(g, true);
         for (std::size_t i = 0; i < 5; ++i) {
             values[i].push_back(v[i]);

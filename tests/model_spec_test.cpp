@@ -6,7 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstdint>
 #include <cstring>
 #include <limits>
@@ -59,6 +62,27 @@ void expect_round_trip(const Model& m) {
     SCOPED_TRACE(text);
     EXPECT_TRUE(SameBits(parse_model(text), m));
     EXPECT_EQ(allan::to_string(parse_model(text)), text);  // canonical: printing again changes nothing
+}
+
+// format_shortest: the shortest text that reads back to the same double (what a SPEC writes).
+TEST(ModelSpec, FormatShortestReadsBackExactlyAndIsShortest) {
+    EXPECT_EQ(allan::format_shortest(0.1), "0.1");
+    EXPECT_EQ(allan::format_shortest(5e-3), "0.005");
+    EXPECT_EQ(allan::format_shortest(1e300), "1e+300");
+    for (double v : {0.1 + 0.2, 1.0 / 3.0, 6.02214076e23, 4.9e-324, -2.5}) {
+        const std::string text = allan::format_shortest(v);
+        EXPECT_EQ(std::strtod(text.c_str(), nullptr), v) << text;
+        // One significant digit fewer no longer reads back (printf's %.*g of one precision less).
+        std::string mantissa = text.substr(0, text.find_first_of("eE"));
+        mantissa.erase(std::remove_if(mantissa.begin(), mantissa.end(), [](char c) { return c == '-' || c == '.'; }), mantissa.end());
+        mantissa.erase(0, mantissa.find_first_not_of('0'));
+        const int significant = static_cast<int>(mantissa.size());
+        if (significant > 1) {
+            char shorter[400];  // %g of a double: at most 309 digits and the exponent
+            std::snprintf(shorter, sizeof shorter, "%.*g", significant - 1, v);
+            EXPECT_NE(std::strtod(shorter, nullptr), v) << text << " vs " << shorter;
+        }
+    }
 }
 
 TEST(ModelSpec, PaperTable3UpAxis) {

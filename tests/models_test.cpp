@@ -91,6 +91,14 @@ const std::vector<double> taus = {1e-3, 1e-2, 0.1, 1.0, 3.0, 10.0, 100.0, 1e3, 1
 // ---------------------------------------------------------------------------------------------------------
 // 1. Continuous closed forms against the Allan integral of their own PSD.
 
+// format_number: nine significant digits, as the library's messages write numbers.
+TEST(ModelsFormat, NumbersInMessagesHaveNineSignificantDigits) {
+    EXPECT_EQ(allan::format_number(0.0153), "0.0153");
+    EXPECT_EQ(allan::format_number(1.5e-9), "1.5e-09");
+    EXPECT_EQ(allan::format_number(1.0 / 3.0), "0.333333333");
+    EXPECT_EQ(allan::format_number(123456789012.0), "1.23456789e+11");
+}
+
 TEST(ModelsPsdIntegral, WhiteNoise) {
     const WhiteNoise w = WhiteNoise::from_density(3.9e-3);
     for (double tau : taus)

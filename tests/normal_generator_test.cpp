@@ -5,6 +5,7 @@
 
 #include <allan/detail/mt19937_64_blocks.hpp>
 #include <allan/detail/normal_generator.hpp>
+#include <allan/detail/simulation_terms.hpp>
 #include <allan/simd.hpp>
 #include <allan/simulate.hpp>
 

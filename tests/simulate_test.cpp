@@ -1,6 +1,7 @@
 // The simulator (simulate.hpp) against the exact Allan variances of the sampled processes (written here
 // from docs/design.md §3, independently of models.hpp), with the library's own EDF bands, over several seeds.
 
+#include <allan/detail/simulation_terms.hpp>
 #include <allan/parallel.hpp>
 #include <allan/simulate.hpp>
 #include <allan/variance.hpp>

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Umbrella header of the allan library (header-only part, target allan::allan).
+/// Umbrella header of the allan library (target allan::allan: the kernels in these headers and liballan).
 
 #include <allan/confidence.hpp>
 #include <allan/curve.hpp>
@@ -22,8 +22,10 @@
 #include <allan/read_off.hpp>
 #include <allan/resolution.hpp>
 #include <allan/scalar_traits.hpp>
+#include <allan/series_view.hpp>
 #include <allan/simd.hpp>
 #include <allan/simulate.hpp>
+#include <allan/slopes.hpp>
 #include <allan/tau_grid.hpp>
 #include <allan/term_traits.hpp>
 #include <allan/theo.hpp>

@@ -205,4 +205,37 @@ struct BasicCurve {
 using CurvePoint = BasicCurvePoint<double>;
 using Curve = BasicCurve<double>;
 
+/// The curve with its values in another scalar type (e.g. a float curve in double, for the fit).
+template <class To, class From>
+BasicCurve<To> curve_cast(const BasicCurve<From>& c) {
+    BasicCurve<To> out;
+    out.stat = c.stat;
+    out.kind = c.kind;
+    out.tau0 = static_cast<To>(c.tau0);
+    out.samples = c.samples;
+    out.gaps = c.gaps;
+    out.gap_policy = c.gap_policy;
+    out.min_valid = c.min_valid;
+    out.confidence = c.confidence;
+    out.bias_correction = c.bias_correction;
+    out.skipped = c.skipped;
+    out.points.reserve(c.points.size());
+    for (const BasicCurvePoint<From>& p : c.points) {
+        BasicCurvePoint<To> q;
+        q.m = p.m;
+        q.tau = static_cast<To>(p.tau);
+        q.avar = static_cast<To>(p.avar);
+        q.n = p.n;
+        q.eq2_error = static_cast<To>(p.eq2_error);
+        q.alpha = p.alpha;
+        q.alpha_method = p.alpha_method;
+        q.edf = static_cast<To>(p.edf);
+        q.ci_lo = static_cast<To>(p.ci_lo);
+        q.ci_hi = static_cast<To>(p.ci_hi);
+        q.bias = static_cast<To>(p.bias);
+        out.points.push_back(q);
+    }
+    return out;
+}
+
 }  // namespace allan

@@ -4,6 +4,7 @@
 
 #include <allan/curve.hpp>
 #include <allan/detail/curve_builder.hpp>
+#include <allan/series_view.hpp>
 #include <allan/tau_grid.hpp>
 #include <allan/theo.hpp>
 #include <allan/time_error.hpp>
@@ -31,5 +32,23 @@ BasicCurve<typename Derived::Scalar> statistic_curve(Statistic stat, const Eigen
         default: return detail::statistic_curve<typename Derived::Scalar>(stat, data, tau0, grid, kind, intervals, gaps, bias);
     }
 }
+
+/// statistic_curve of a std::vector, a pointer and a length, or (C++20) a std::span (series_view.hpp).
+template <class Scalar, class Allocator, class... Args>
+BasicCurve<Scalar> statistic_curve(Statistic stat, const std::vector<Scalar, Allocator>& data, Args&&... args) {
+    return statistic_curve(stat, series_view(data), std::forward<Args>(args)...);
+}
+
+template <class Scalar, class... Args, std::enable_if_t<std::is_floating_point_v<Scalar>, int> = 0>
+BasicCurve<Scalar> statistic_curve(Statistic stat, const Scalar* data, std::size_t size, Args&&... args) {
+    return statistic_curve(stat, series_view(data, size), std::forward<Args>(args)...);
+}
+
+#if ALLAN_HAS_SPAN
+template <class Scalar, std::size_t Extent, class... Args>
+BasicCurve<std::remove_const_t<Scalar>> statistic_curve(Statistic stat, std::span<Scalar, Extent> data, Args&&... args) {
+    return statistic_curve(stat, series_view(data), std::forward<Args>(args)...);
+}
+#endif
 
 }  // namespace allan

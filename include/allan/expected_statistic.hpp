@@ -47,16 +47,11 @@
 
 #include <algorithm>
 #include <array>
-#include <cmath>
 #include <complex>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
-#include <string>
 #include <type_traits>
-#include <unordered_map>
-#include <utility>
-#include <variant>
 #include <vector>
 
 namespace allan {
@@ -64,17 +59,7 @@ namespace allan {
 /// Whether expected_statistic() has a model curve for `stat`: adev, oadev, mdev, tdev, hdev and ohdev.
 /// Not totdev: its expectation depends on the reflected extension and on the record length (it is biased
 /// for random-walk FM), so it is no function of the term and m alone.
-inline bool has_expected_statistic(Statistic stat) {
-    switch (stat) {
-        case Statistic::adev:
-        case Statistic::oadev:
-        case Statistic::mdev:
-        case Statistic::tdev:
-        case Statistic::hdev:
-        case Statistic::ohdev: return true;
-        default: return false;
-    }
-}
+bool has_expected_statistic(Statistic stat);
 
 namespace detail::expected {
 
@@ -83,15 +68,7 @@ namespace detail::expected {
 /// tdev is mdev times (mτ0)²/3).
 enum class Filter { allan, modified, hadamard };
 
-inline Filter filter_of(Statistic stat) {
-    switch (stat) {
-        case Statistic::mdev:
-        case Statistic::tdev: return Filter::modified;
-        case Statistic::hdev:
-        case Statistic::ohdev: return Filter::hadamard;
-        default: return Filter::allan;
-    }
-}
+Filter filter_of(Statistic stat);
 
 /// Moments μ_1 … μ_series_terms are kept: with |λ|·span <= series_radius the series' remainder is below
 /// 2^29/29! ≈ 6e-23 of its first term.
@@ -103,46 +80,21 @@ constexpr std::int64_t direct_largest_m = 8;
 constexpr std::size_t cache_capacity = 2048;
 
 /// (m − |j|)₊: the autocorrelation of box_m, m ones.
-inline double triangle(std::int64_t m, std::int64_t j) {
-    const std::int64_t a = j < 0 ? -j : j;
-    return a < m ? static_cast<double>(m - a) : 0.0;
-}
+double triangle(std::int64_t m, std::int64_t j);
 
 /// box_m^{*4}(K), the discrete cubic B-spline: Σ_{j: jm <= K} (−1)^j·C(4, j)·C(K − jm + 3, 3), taken on the
 /// nearer half of its symmetric support [0, 4m − 4], where only j = 0, 1 contribute.
-inline double box4(std::int64_t m, std::int64_t K) {
-    const std::int64_t last = 4 * m - 4;
-    if (K < 0 || K > last) return 0.0;
-    if (K > last - K) K = last - K;
-    const auto c3 = [](double x) { return x * (x - 1.0) * (x - 2.0) / 6.0; };
-    double s = c3(static_cast<double>(K + 3));
-    if (K >= m) s -= 4.0 * c3(static_cast<double>(K - m + 3));
-    return s;
-}
+double box4(std::int64_t m, std::int64_t K);
 
 /// ρ(k) = Σ_j v_j·v_{j+k} for the integer weights v of `filter` (file comment): the autocorrelation of the
 /// outer difference (δ_m − δ_0: 2, −1 at ±m; δ_0 − 2δ_m + δ_2m: 6, −4 at ±m, 1 at ±2m) convolved with
 /// that of the boxes (a triangle, or for MVAR's two boxes the B-spline box_m^{*4} centred).
-inline double autocorrelation(Filter filter, std::int64_t m, std::int64_t k) {
-    switch (filter) {
-        case Filter::allan: return 2.0 * triangle(m, k) - triangle(m, k - m) - triangle(m, k + m);
-        case Filter::hadamard:
-            return 6.0 * triangle(m, k) - 4.0 * (triangle(m, k - m) + triangle(m, k + m)) + triangle(m, k - 2 * m) +
-                   triangle(m, k + 2 * m);
-        case Filter::modified: {
-            const auto t4 = [m](std::int64_t j) { return box4(m, j + 2 * m - 2); };
-            return 2.0 * t4(k) - t4(k - m) - t4(k + m);
-        }
-    }
-    return 0.0;
-}
+double autocorrelation(Filter filter, std::int64_t m, std::int64_t k);
 
 /// The largest lag with ρ ≠ 0 (the filter is span + 1 samples long) and the number of pieces [im, (i+1)m)
 /// on which ρ is one polynomial.
-inline std::int64_t span_of(Filter filter, std::int64_t m) {
-    return filter == Filter::allan ? 2 * m - 1 : filter == Filter::modified ? 3 * m - 2 : 3 * m - 1;
-}
-inline int piece_count(Filter filter) { return filter == Filter::allan ? 2 : 3; }
+std::int64_t span_of(Filter filter, std::int64_t m);
+int piece_count(Filter filter);
 
 /// One polynomial piece P(t) = ρ(a + t), t = 0 … m, in the form the closed-form sums need: the forward
 /// differences Δ^p P (unit step in t) at t = 0 and at t = m, p = 0 … 3.
@@ -167,100 +119,16 @@ struct FilterResponse {
 
 /// The cubic through (s_j, y_j), j = 0 … 3, s_0 = 0, as coefficients of 1, s, s², s³ (Newton's divided
 /// differences, then expanded).
-inline std::array<double, 4> cubic_through(const std::array<double, 4>& s, std::array<double, 4> y) {
-    for (std::size_t level = 1; level < 4; ++level)
-        for (std::size_t j = 3; j >= level; --j) y[j] = (y[j] - y[j - 1]) / (s[j] - s[j - level]);
-    std::array<double, 4> e{y[3], 0.0, 0.0, 0.0};
-    for (std::size_t j = 3; j-- > 0;) {
-        for (std::size_t i = 3; i >= 1; --i) e[i] = e[i - 1] - s[j] * e[i];
-        e[0] = y[j] - s[j] * e[0];
-    }
-    return e;
-}
+std::array<double, 4> cubic_through(const std::array<double, 4>& s, std::array<double, 4> y);
 
 /// ρ's piece [a, a + m] from four well-spread points (ρ is exactly cubic there), so that its differences
 /// are as accurate as ρ itself: differencing adjacent values would cost a factor m³ for MVAR.
-inline Piece make_piece(Filter filter, std::int64_t m, std::int64_t a) {
-    const std::array<std::int64_t, 4> t{0, m / 3, (2 * m) / 3, m};
-    std::array<double, 4> s{}, y{};
-    for (int j = 0; j < 4; ++j) {
-        s[static_cast<std::size_t>(j)] = static_cast<double>(t[static_cast<std::size_t>(j)]) / static_cast<double>(m);
-        y[static_cast<std::size_t>(j)] = autocorrelation(filter, m, a + t[static_cast<std::size_t>(j)]);
-    }
-    std::array<double, 4> e = cubic_through(s, y);  // P in s = t/m
-    const double h = 1.0 / static_cast<double>(m);  // a unit step in t
-    Piece piece;
-    for (std::size_t p = 0; p < 4; ++p) {
-        piece.start[p] = e[0];
-        piece.end[p] = e[0] + e[1] + e[2] + e[3];
-        // (ΔP)(s) = P(s + h) − P(s), coefficient by coefficient.
-        e = {e[1] * h + e[2] * h * h + e[3] * h * h * h, 2.0 * e[2] * h + 3.0 * e[3] * h * h, 3.0 * e[3] * h, 0.0};
-    }
-    return piece;
-}
+Piece make_piece(Filter filter, std::int64_t m, std::int64_t a);
 
-inline FilterResponse make_filter_response(Filter filter, std::int64_t m) {
-    FilterResponse f;
-    f.filter = filter;
-    f.m = m;
-    f.span = span_of(filter, m);
-    const double md = static_cast<double>(m);
-    f.scale = filter == Filter::allan ? 0.5 / (md * md) : filter == Filter::modified ? 0.5 / (md * md * md * md) : 1.0 / (6.0 * md * md);
-    f.drift_gain = filter == Filter::allan ? md * md : filter == Filter::modified ? md * md * md : 0.0;
-    f.rho0 = autocorrelation(filter, m, 0);
-    f.rho1 = autocorrelation(filter, m, 1);
-
-    // One pass over k = 1 … L, in blocks so that the moment powers vectorise.
-    const std::int64_t L = f.span;
-    const double Ld = static_cast<double>(L);
-    CompensatedSum<double> lag, flicker, harmonic;
-    constexpr std::int64_t block = 256;
-    std::array<double, block> power{}, ratio{};
-    for (std::int64_t first = 1; first <= L; first += block) {
-        const std::int64_t count = std::min(block, L - first + 1);
-        for (std::int64_t i = 0; i < count; ++i) {
-            const std::int64_t k = first + i;
-            const double r = autocorrelation(filter, m, k), kd = static_cast<double>(k);
-            harmonic.add(1.0 / (2.0 * kd - 1.0));
-            lag.add(kd * r);
-            flicker.add(r * harmonic.value());
-            power[static_cast<std::size_t>(i)] = r;
-            ratio[static_cast<std::size_t>(i)] = kd / Ld;
-        }
-        for (int n = 1; n <= series_terms; ++n) {
-            double s = 0;
-            for (std::int64_t i = 0; i < count; ++i) {
-                power[static_cast<std::size_t>(i)] *= ratio[static_cast<std::size_t>(i)];
-                s += power[static_cast<std::size_t>(i)];
-            }
-            f.moments[static_cast<std::size_t>(n)] += s;
-        }
-    }
-    f.lag_moment = lag.value();
-    f.flicker_sum = flicker.value();
-    // Σ_{k≥1} k²ρ(k) = −(Σ_j j·v_j)² exactly (the ramp's D = k²); HVAR's is 0, which the smooth gm2 relies on.
-    f.moments[2] = -f.drift_gain * f.drift_gain / (Ld * Ld);
-
-    if (m <= direct_largest_m) {
-        f.rho.resize(static_cast<std::size_t>(L + 1));
-        for (std::int64_t k = 0; k <= L; ++k) f.rho[static_cast<std::size_t>(k)] = autocorrelation(filter, m, k);
-    } else {
-        for (int i = 0; i < piece_count(filter); ++i) f.pieces.push_back(make_piece(filter, m, i * m));
-    }
-    return f;
-}
+FilterResponse make_filter_response(Filter filter, std::int64_t m);
 
 /// The response of (filter, m), from this thread's cache.
-inline std::shared_ptr<const FilterResponse> cached_response(Filter filter, std::int64_t m) {
-    thread_local std::unordered_map<std::uint64_t, std::shared_ptr<const FilterResponse>> cache;
-    const std::uint64_t key = (static_cast<std::uint64_t>(m) << 2) | static_cast<std::uint64_t>(filter);
-    const auto it = cache.find(key);
-    if (it != cache.end()) return it->second;
-    if (cache.size() >= cache_capacity) cache.clear();
-    auto response = std::make_shared<const FilterResponse>(make_filter_response(filter, m));
-    cache.emplace(key, response);
-    return response;
-}
+std::shared_ptr<const FilterResponse> cached_response(Filter filter, std::int64_t m);
 
 // ---------------------------------------------------------------------------------------------------------
 // Terms with R(k) = Re(a·e^{λk}), k >= 0 (gm, gm2, sine).
@@ -276,138 +144,58 @@ struct ExponentialCovariance {
 };
 
 /// e^{λk}, the phase reduced to a fraction of a turn before the trigonometry.
-inline std::complex<double> power_of(const ExponentialCovariance& e, double k) {
-    const double turns = e.cycles * k, angle = 2.0 * pi * (turns - std::nearbyint(turns));
-    const double magnitude = std::exp(-e.decay * k);
-    return {magnitude * std::cos(angle), magnitude * std::sin(angle)};
-}
+std::complex<double> power_of(const ExponentialCovariance& e, double k);
 
 /// e^{λk} − 1 without cancellation.
-inline std::complex<double> expm1_of(const ExponentialCovariance& e, double k) {
-    const double turns = e.cycles * k, angle = 2.0 * pi * (turns - std::nearbyint(turns));
-    const double em1 = std::expm1(-e.decay * k), half = std::sin(0.5 * angle);
-    return {em1 * std::cos(angle) - 2.0 * half * half, (1.0 + em1) * std::sin(angle)};
-}
+std::complex<double> expm1_of(const ExponentialCovariance& e, double k);
 
-inline std::complex<double> lambda_of(const ExponentialCovariance& e) { return {-e.decay, 2.0 * pi * e.cycles}; }
+std::complex<double> lambda_of(const ExponentialCovariance& e);
 
 /// E[z²] = 2·Re(a·Σ_{n≥1} λ^n/n!·Σ_k ρ(k)k^n): the D-form −Σρ(k)·2Re(a(1 − e^{λk})) expanded in λ.
-inline double exponential_series(const FilterResponse& f, const ExponentialCovariance& e) {
-    const std::complex<double> z = lambda_of(e) * static_cast<double>(f.span);
-    std::complex<double> term = 1.0, sum = 0.0;
-    for (int n = 1; n <= series_terms; ++n) {
-        term *= z / static_cast<double>(n);
-        if (n == 1 && e.smooth) continue;
-        sum += term * f.moments[static_cast<std::size_t>(n)];
-    }
-    return 2.0 * (e.amplitude * sum).real();
-}
+double exponential_series(const FilterResponse& f, const ExponentialCovariance& e);
 
 /// E[z²] = Re(a·(2S − ρ(0))), S = Σ_{k≥0} ρ(k)r^k, r = e^{λ}. On a piece, Σ_{t<m} P(t)r^t = Q(0) − Q(m)r^m
 /// with Q − r·Q(· + 1) = P, i.e. Q = Σ_p β^pΔ^pP/(1 − r), β = r/(1 − r) (summation by parts).
-inline double exponential_pieces(const FilterResponse& f, const ExponentialCovariance& e) {
-    const std::complex<double> r = power_of(e, 1.0), one_minus_r = -expm1_of(e, 1.0), beta = r / one_minus_r;
-    const std::complex<double> rm = power_of(e, static_cast<double>(f.m));
-    std::complex<double> sum = 0.0, ra = 1.0;  // ra = r^{start of the piece}
-    for (const Piece& piece : f.pieces) {
-        std::complex<double> inner = 0.0, bp = 1.0;
-        for (std::size_t p = 0; p < 4; ++p) {
-            inner += bp * (piece.start[p] - rm * piece.end[p]);
-            bp *= beta;
-        }
-        sum += ra * inner;
-        ra *= rm;
-    }
-    sum /= one_minus_r;
-    return (e.amplitude * (2.0 * sum - f.rho0)).real();
-}
+double exponential_pieces(const FilterResponse& f, const ExponentialCovariance& e);
 
 /// e^z − 1 − z − z²/2 at z = λk, |z| <= 1, by its series.
-inline std::complex<double> expm1_beyond_quadratic(const ExponentialCovariance& e, double k) {
-    const std::complex<double> z = lambda_of(e) * k;
-    std::complex<double> term = 0.5 * z * z, sum = 0.0;
-    for (int n = 3; n < 30; ++n) {
-        term *= z / static_cast<double>(n);
-        sum += term;
-        if (std::abs(term) <= 1e-17 * std::abs(sum)) break;
-    }
-    return sum;
-}
+std::complex<double> expm1_beyond_quadratic(const ExponentialCovariance& e, double k);
 
 /// E[z²] = 2·Re(a·Σ_{k≥1} ρ(k)(e^{λk} − 1)), term by term (small m). While |λ|·span <= 1 its first- and
 /// second-order parts come from the exact moments Σkρ(k) and Σk²ρ(k) instead, which would cancel in the
 /// sum (the first vanishes for a smooth covariance, the second for HVAR).
-inline double exponential_direct(const FilterResponse& f, const ExponentialCovariance& e) {
-    const std::complex<double> lambda = lambda_of(e);
-    std::complex<double> sum = 0.0;
-    if (std::abs(lambda) * static_cast<double>(f.span) > 1.0) {
-        for (std::int64_t k = 1; k <= f.span; ++k) sum += f.rho[static_cast<std::size_t>(k)] * expm1_of(e, static_cast<double>(k));
-        return 2.0 * (e.amplitude * sum).real();
-    }
-    sum = 0.5 * lambda * lambda * (-f.drift_gain * f.drift_gain);
-    if (!e.smooth) sum += lambda * f.lag_moment;
-    for (std::int64_t k = 1; k <= f.span; ++k)
-        sum += f.rho[static_cast<std::size_t>(k)] * expm1_beyond_quadratic(e, static_cast<double>(k));
-    return 2.0 * (e.amplitude * sum).real();
-}
+double exponential_direct(const FilterResponse& f, const ExponentialCovariance& e);
 
-inline double filtered_variance(const FilterResponse& f, const ExponentialCovariance& e) {
-    if (!f.rho.empty()) return exponential_direct(f, e);
-    if (std::abs(lambda_of(e)) * static_cast<double>(f.span) <= series_radius) return exponential_series(f, e);
-    return exponential_pieces(f, e);
-}
+double filtered_variance(const FilterResponse& f, const ExponentialCovariance& e);
 
 // ---------------------------------------------------------------------------------------------------------
 // E[z²] of each term, z = Σ v_j·y_j (file comment; the samples as simulate.hpp makes them).
 
 /// y_k = (N/√τ0)·n_k.
-inline double filtered_variance(const WhiteNoise& t, const FilterResponse& f, double tau0) {
-    return f.rho0 * t.N * t.N / tau0;
-}
+double filtered_variance(const WhiteNoise& t, const FilterResponse& f, double tau0);
 
 /// y_k = (θ_{k+1} − θ_k)/τ0, θ white of variance Q²: R(0) = 2Q²/τ0², R(±1) = −Q²/τ0².
-inline double filtered_variance(const Quantization& t, const FilterResponse& f, double tau0) {
-    const double q = t.Q / tau0;
-    return 2.0 * q * q * (f.rho0 - f.rho1);
-}
+double filtered_variance(const Quantization& t, const FilterResponse& f, double tau0);
 
 /// Increments of variance K²τ0: D(k) = K²τ0·k.
-inline double filtered_variance(const RandomWalk& t, const FilterResponse& f, double tau0) {
-    return -t.K * t.K * tau0 * f.lag_moment;
-}
+double filtered_variance(const RandomWalk& t, const FilterResponse& f, double tau0);
 
 /// Kasdin–Walter flicker (one-sided PSD B²τ0/sin(πfτ0) up to 1/(2τ0)): D(k) = 4∫G(f)sin²(πfkτ0)df
 /// = (4B²/π)∫₀^{π/2} sin²(kx)/sin x dx = (4B²/π)Σ_{j=1}^{k} 1/(2j−1), since sin²(kx)/sin x = Σ_j sin((2j−1)x).
-inline double filtered_variance(const FlickerNoise& t, const FilterResponse& f, double) {
-    return -4.0 * t.B * t.B / pi * f.flicker_sum;
-}
+double filtered_variance(const FlickerNoise& t, const FilterResponse& f, double);
 
 /// y_k = R·τ0·k: z = Rτ0·Σ_j j·v_j for every i (Σv = 0).
-inline double filtered_variance(const RateRamp& t, const FilterResponse& f, double tau0) {
-    const double z = t.R * tau0 * f.drift_gain;
-    return z * z;
-}
+double filtered_variance(const RateRamp& t, const FilterResponse& f, double tau0);
 
 /// AR(1) with φ = e^{−τ0/Tc}: R(k) = σ²φ^k.
-inline double filtered_variance(const GaussMarkov& t, const FilterResponse& f, double tau0) {
-    return filtered_variance(f, ExponentialCovariance{t.sigma * t.sigma, tau0 / t.tc, 0.0, false});
-}
+double filtered_variance(const GaussMarkov& t, const FilterResponse& f, double tau0);
 
 /// Random phase: R(k) = (A²/2)·cos(2πf0τ0k); 0 when f0·τ0 is an integer (constant samples).
-inline double filtered_variance(const Sinusoid& t, const FilterResponse& f, double tau0) {
-    const double cycles = t.f0 * tau0 - std::nearbyint(t.f0 * tau0);
-    if (cycles == 0) return 0.0;
-    return filtered_variance(f, ExponentialCovariance{0.5 * t.A * t.A, 0.0, cycles, false});
-}
+double filtered_variance(const Sinusoid& t, const FilterResponse& f, double tau0);
 
 /// R(k) = σ²·Re[(1 − ic)·e^{(−ζω₀ + iω_d)kτ0}], c = ζ/√(1−ζ²) (models.hpp, gm2_form); smooth unless the
 /// sampling aliases ω_d (ω_d·τ0 > π).
-inline double filtered_variance(const SecondOrderGaussMarkov& t, const FilterResponse& f, double tau0) {
-    const models::Gm2Form g = models::gm2_form(t);
-    const double turns = -g.lambda.imag() * tau0 / (2.0 * pi), cycles = turns - std::nearbyint(turns);
-    return filtered_variance(
-        f, ExponentialCovariance{t.sigma * t.sigma * g.weight, g.lambda.real() * tau0, cycles, cycles == turns});
-}
+double filtered_variance(const SecondOrderGaussMarkov& t, const FilterResponse& f, double tau0);
 
 template <class T, class = void>
 struct has_structure_function : std::false_type {};
@@ -433,22 +221,11 @@ auto filtered_variance(const T& t, const FilterResponse& f, double tau0) -> decl
 
 // ---------------------------------------------------------------------------------------------------------
 
-[[noreturn]] inline void throw_no_model_curve(Statistic stat) {
-    const std::string why = stat == Statistic::totdev ? " (its expectation depends on the reflected record)" : "";
-    throw_invalid_argument(std::string("expected_statistic: no model curve for ") + to_string(stat) + why +
-                           "; fit oadev, adev, mdev, tdev, hdev or ohdev");
-}
+[[noreturn]] void throw_no_model_curve(Statistic stat);
 
-inline void check_point(Statistic stat, std::int64_t m, double tau0) {
-    if (!has_expected_statistic(stat)) throw_no_model_curve(stat);
-    if (m < 1) throw_invalid_argument("expected_statistic: the cluster size m must be >= 1, got " + std::to_string(m));
-    if (!(std::isfinite(tau0) && tau0 > 0))
-        throw_invalid_argument(std::string("expected_statistic: ") + to_string(stat) +
-                               " needs the sample interval tau0 (finite and > 0; its model curves are those of the "
-                               "sampled series), got " + models::number(tau0) + " s");
-}
+void check_point(Statistic stat, std::int64_t m, double tau0);
 
-inline bool allan_family(Statistic stat) { return stat == Statistic::adev || stat == Statistic::oadev; }
+bool allan_family(Statistic stat);
 
 /// Whether the term's value at an AVAR point is models.hpp's avar_discrete (all but flicker, file comment).
 template <class T>
@@ -468,11 +245,7 @@ double filter_statistic(const T& t, Statistic stat, double tau0, const FilterRes
 }
 
 /// The structure-function route for every statistic, AVAR included (the tests' check of avar_discrete).
-inline double filter_statistic(const Term& term, Statistic stat, std::int64_t m, double tau0) {
-    check_point(stat, m, tau0);
-    const auto f = cached_response(filter_of(stat), m);
-    return std::visit([&](const auto& t) { return filter_statistic(t, stat, tau0, *f); }, term);
-}
+double filter_statistic(const Term& term, Statistic stat, std::int64_t m, double tau0);
 
 /// One term's statistic at a checked point; `f` the response of (filter_of(stat), m), which an AVAR point
 /// needs for flicker only (else it may be null).
@@ -483,14 +256,10 @@ double term_statistic(const T& t, Statistic stat, std::int64_t m, double tau0, c
     return filter_statistic(t, stat, tau0, *f);
 }
 
-inline double term_statistic(const Term& term, Statistic stat, std::int64_t m, double tau0, const FilterResponse* f) {
-    return std::visit([&](const auto& t) { return term_statistic(t, stat, m, tau0, f); }, term);
-}
+double term_statistic(const Term& term, Statistic stat, std::int64_t m, double tau0, const FilterResponse* f);
 
 /// Whether an AVAR point of the term needs the filter response.
-inline bool needs_response(const Term& term, Statistic stat) {
-    return !allan_family(stat) || std::holds_alternative<FlickerNoise>(term);
-}
+bool needs_response(const Term& term, Statistic stat);
 
 }  // namespace detail::expected
 
@@ -499,24 +268,10 @@ inline bool needs_response(const Term& term, Statistic stat) {
 /// term's data unit u; tdev: the time variance, in (u·s)²). adev and oadev share it, as hdev and ohdev do.
 /// Exact for the sampled series (file comment), not the continuous-time curve. Throws invalid_argument for
 /// totdev (no model curve), m < 1, tau0 not finite and > 0, or an invalid term.
-inline double expected_statistic(const Term& term, Statistic stat, std::int64_t m, double tau0) {
-    detail::expected::check_point(stat, m, tau0);
-    std::shared_ptr<const detail::expected::FilterResponse> f;
-    if (detail::expected::needs_response(term, stat)) f = detail::expected::cached_response(detail::expected::filter_of(stat), m);
-    return detail::expected::term_statistic(term, stat, m, tau0, f.get());
-}
+double expected_statistic(const Term& term, Statistic stat, std::int64_t m, double tau0);
 
 /// The sum over the model's terms [u²; tdev (u·s)²] (0 for an empty model); arguments as above.
-inline double expected_statistic(const Model& model, Statistic stat, std::int64_t m, double tau0) {
-    detail::expected::check_point(stat, m, tau0);
-    std::shared_ptr<const detail::expected::FilterResponse> f;
-    double sum = 0;
-    for (const Term& term : model.terms) {
-        if (!f && detail::expected::needs_response(term, stat)) f = detail::expected::cached_response(detail::expected::filter_of(stat), m);
-        sum += detail::expected::term_statistic(term, stat, m, tau0, f.get());
-    }
-    return sum;
-}
+double expected_statistic(const Model& model, Statistic stat, std::int64_t m, double tau0);
 
 /// A statistic's model curve at fixed points (a fit's points): built once from the statistic, the cluster
 /// sizes and τ0 (the O(m) work per point done here), then evaluated for any model in O(1) per term and

@@ -6,6 +6,7 @@
 
 #include <allan/curve.hpp>
 #include <allan/detail/curve_builder.hpp>
+#include <allan/series_view.hpp>
 #include <allan/tau_grid.hpp>
 
 #include <Eigen/Core>
@@ -31,5 +32,9 @@ BasicCurve<typename Derived::Scalar> overlapping_hadamard_var(const Eigen::Dense
                                                               const GapOptions& gaps = GapOptions::strict()) {
     return detail::statistic_curve<typename Derived::Scalar>(Statistic::ohdev, data, tau0, grid, kind, intervals, gaps);
 }
+
+// The same statistics of a std::vector, a pointer and a length, a std::span (series_view.hpp).
+ALLAN_SERIES_INPUTS(hadamard_var)
+ALLAN_SERIES_INPUTS(overlapping_hadamard_var)
 
 }  // namespace allan

@@ -6,8 +6,8 @@
 ///
 /// (the paper's Table 3, U axis, in metres). parse_model reads it, to_string writes it back exactly.
 ///
-/// Grammar (`ws` is any run of the C-locale space characters ' ' \t \n \r \f \v, allowed between any two
-/// tokens and at both ends, never inside a name or a number):
+/// Grammar (`ws` is any run of the C-locale space characters: blank, tab, newline, carriage return, form
+/// feed and vertical tab; allowed between any two tokens and at both ends, never inside a name or a number):
 ///
 ///     spec  = ws term { ws "+" ws term } ws
 ///     term  = name ws "(" ws [ arg { ws "," ws arg } ] ws ")"
@@ -43,18 +43,11 @@
 #include <allan/term_traits.hpp>
 
 #include <algorithm>
-#include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <cstddef>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <string>
-#include <system_error>
-#include <type_traits>
 #include <utility>
-#include <variant>
 
 namespace allan {
 
@@ -107,61 +100,20 @@ inline const std::string& term_list() {
 }
 
 /// The shortest decimal text that reads back to exactly `v` (std::to_chars; locale-free).
-inline std::string format_double(double v) {
-#if defined(__cpp_lib_to_chars) && __cpp_lib_to_chars >= 201611L
-    char buf[64];
-    const auto r = std::to_chars(buf, buf + sizeof buf, v);
-    return std::string(buf, r.ptr);
-#else  // pre-C++17 libraries: 17 significant digits also read back exactly (in the "C" locale)
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.17g", v);
-    return buf;
-#endif
-}
+std::string format_double(double v);
 
-inline bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool same_bits(double a, double b);
 
 /// Reads all of [first, last) as a decimal double; false if it is not one number. Sets `range` when the
 /// number overflows or underflows to zero.
-inline bool read_double(const char* first, const char* last, double& value, bool& range) {
-    range = false;
-    if (first != last && *first == '+') {
-        ++first;
-        if (first != last && (*first == '+' || *first == '-')) return false;
-    }
-    if (first == last) return false;
-#if defined(__cpp_lib_to_chars) && __cpp_lib_to_chars >= 201611L
-    const auto r = std::from_chars(first, last, value, std::chars_format::general);
-    if (r.ec == std::errc::result_out_of_range && r.ptr == last) {
-        range = true;
-        return true;
-    }
-    return r.ec == std::errc() && r.ptr == last;
-#else
-    for (const char* p = first; p != last; ++p)  // strtod would also take hexadecimal
-        if (*p == 'x' || *p == 'X') return false;
-    const std::string text(first, last);
-    char* end = nullptr;
-    errno = 0;
-    value = std::strtod(text.c_str(), &end);
-    range = errno == ERANGE && (value == 0 || std::isinf(value));
-    return end == text.c_str() + text.size();
-#endif
-}
+bool read_double(const char* first, const char* last, double& value, bool& range);
 
-inline bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v'; }
-inline bool is_alpha(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_'; }
-inline bool is_digit(char c) { return c >= '0' && c <= '9'; }
-inline bool is_word(char c) { return is_alpha(c) || is_digit(c); }
+bool is_space(char c);
+bool is_alpha(char c);
+bool is_digit(char c);
+bool is_word(char c);
 
-inline bool equal_ignoring_case(const std::string& a, const char* b) {
-    std::size_t i = 0;
-    for (; i < a.size() && b[i] != '\0'; ++i) {
-        auto lower = [](char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; };
-        if (lower(a[i]) != lower(b[i])) return false;
-    }
-    return i == a.size() && b[i] == '\0';
-}
+bool equal_ignoring_case(const std::string& a, const char* b);
 
 /// Recursive-descent reader of one SPEC; every failure names the column of the offending character.
 class SpecParser {
@@ -358,29 +310,20 @@ private:
 /// naming the column of the first error: empty spec, unknown term or parameter, missing or duplicate
 /// parameter, bad, non-finite or out-of-range number, a value of the wrong sign, a missing '+' between
 /// terms, trailing text, unbalanced parentheses.
-inline Model parse_model(const std::string& spec) { return detail::model_spec::SpecParser(spec).parse(); }
+Model parse_model(const std::string& spec);
 
 /// Canonical SPEC of one term, every parameter named (an optional one only where it differs from its
 /// default: `gm2(sigma=30, w0=0.012)`), values in the shortest decimal form that reads back exactly (as exact
 /// as %.17g, shorter): `gm(tc=175.4, sigma=0.0091)`.
-inline std::string to_string(const Term& term) {
-    std::string s = term_name(term) + "(";
-    bool first = true;
-    for (const ConstParameterRef& p : parameters(term)) {
-        if (p.info->optional && detail::model_spec::same_bits(*p.value, p.info->default_value)) continue;
-        s += std::string(first ? "" : ", ") + p.name + "=" + detail::model_spec::format_double(*p.value);
-        first = false;
-    }
-    return s + ")";
-}
+std::string to_string(const Term& term);
 
 /// Canonical SPEC of a model, terms in their order joined by " + ". For every model parse_model accepts,
 /// parse_model(to_string(m)) reproduces m bit for bit. A model with no terms gives "" (which parse_model
 /// rejects); values parse_model would reject (NaN, a negative tc) are printed as they are.
-inline std::string to_string(const Model& model) {
-    std::string s;
-    for (const Term& t : model.terms) s += (s.empty() ? "" : " + ") + to_string(t);
-    return s;
-}
+std::string to_string(const Model& model);
+
+/// The shortest decimal text that reads back to exactly `v`, as to_string(Model) writes a SPEC's numbers
+/// (std::to_chars: locale-free).
+std::string format_shortest(double v);
 
 }  // namespace allan

@@ -27,14 +27,10 @@
 #include <allan/detail/math_constants.hpp>
 #include <allan/error.hpp>
 
-#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <cstdint>
-#include <limits>
-#include <sstream>
 #include <string>
-#include <type_traits>
 #include <variant>
 #include <vector>
 
@@ -43,26 +39,15 @@ namespace allan {
 namespace detail::models {
 
 
-inline std::string number(double x) {
-    std::ostringstream os;
-    os.precision(9);
-    os << x;
-    return os.str();
-}
+std::string number(double x);
 
 /// Cold path of the checks below: the message is built only when the check fails.
-[[noreturn]] inline void throw_bad_value(const char* where, const char* name, const char* rule, double x,
-                                         const char* unit) {
-    throw_invalid_argument(std::string(where) + ": " + name + " must be " + rule + ", got " + number(x) + unit);
-}
+[[noreturn]] void throw_bad_value(const char* where, const char* name, const char* rule, double x,
+                                         const char* unit);
 
-inline void require_positive(double x, const char* where, const char* name, const char* unit) {
-    if (!(std::isfinite(x) && x > 0)) throw_bad_value(where, name, "finite and > 0", x, unit);
-}
+void require_positive(double x, const char* where, const char* name, const char* unit);
 
-inline void require_nonnegative(double x, const char* where, const char* name, const char* unit) {
-    if (!(std::isfinite(x) && x >= 0)) throw_bad_value(where, name, "finite and >= 0", x, unit);
-}
+void require_nonnegative(double x, const char* where, const char* name, const char* unit);
 
 }  // namespace detail::models
 
@@ -199,20 +184,13 @@ struct SpectralLine {
 
 namespace detail::models {
 
-inline void check_tau(double tau, const char* where) { require_positive(tau, where, "tau", " s"); }
-inline void check_frequency(double f, const char* where) { require_positive(f, where, "f", " Hz"); }
+void check_tau(double tau, const char* where);
+void check_frequency(double f, const char* where);
 
-inline void check_cluster(std::int64_t m, double tau0, const char* where) {
-    if (m < 1) throw_invalid_argument(std::string(where) + ": the cluster size m must be >= 1, got " + std::to_string(m));
-    require_positive(tau0, where, "tau0", " s");
-}
+void check_cluster(std::int64_t m, double tau0, const char* where);
 
 /// Cold path of check(): "gm: tc must be finite and > 0, got -2 s" (with `prefix` in front).
-[[noreturn]] inline void throw_bad_parameter(const char* prefix, const char* term, const ParameterInfo& p, double x) {
-    const std::string rule = p.bound == ParameterBound::any ? "finite" : std::string("finite and ") + bound_text(p.bound);
-    throw_invalid_argument(std::string(prefix) + term + ": " + p.name + " must be " + rule + ", got " + number(x) +
-                           (*p.unit ? std::string(" ") + p.unit : std::string()));
-}
+[[noreturn]] void throw_bad_parameter(const char* prefix, const char* term, const ParameterInfo& p, double x);
 
 /// Every parameter of a term within its bound (term_traits.hpp); `prefix` goes in front of the message.
 template <class T>
@@ -224,17 +202,11 @@ void check(const T& t, const char* prefix = "") {
 }
 
 /// sin(π·t), reduced to |t| <= 1/2 first so that a large t (many periods) keeps its accuracy.
-inline double sin_pi(double t) {
-    const double r = t - std::nearbyint(t);
-    return std::sin(pi * r);
-}
+double sin_pi(double t);
 
 /// e^z − 1 without cancellation for small |z|, real or complex (std has no complex expm1).
-inline double expm1_of(double z) { return std::expm1(z); }
-inline std::complex<double> expm1_of(std::complex<double> z) {
-    const double s = std::sin(0.5 * z.imag());
-    return {std::expm1(z.real()) * std::cos(z.imag()) - 2.0 * s * s, std::exp(z.real()) * std::sin(z.imag())};
-}
+double expm1_of(double z);
+std::complex<double> expm1_of(std::complex<double> z);
 
 /// The Gauss–Markov Allan variance over σ² at x = T/Tc: (2x − 3 + 4e^{−x} − e^{−2x})/x²
 /// (Table 1 with (q·Tc)² = 2σ²Tc). Below |x| = 1/2 its Taylor series Σ_{n≥3} (−1)^{n+1}(2^n − 4)x^{n−2}/n!,
@@ -305,15 +277,7 @@ Scalar gm_discrete_shape(std::int64_t m, Scalar x) {
 // the series below drop that term exactly instead of letting it cancel.
 
 /// cos((k−1)θ − kπ/2), without rounding kπ/2.
-inline double gm2_series_factor(int k, double theta) {
-    const double phi = static_cast<double>(k - 1) * theta;
-    switch (k % 4) {
-        case 0: return std::cos(phi);
-        case 1: return std::sin(phi);
-        case 2: return -std::cos(phi);
-        default: return -std::sin(phi);
-    }
-}
+double gm2_series_factor(int k, double theta);
 
 /// θ = asin ζ, cos θ = √(1 − ζ²), λ = ζω₀ − iω_d [rad/s], and the weight 1 − ic.
 struct Gm2Form {
@@ -321,76 +285,21 @@ struct Gm2Form {
     std::complex<double> lambda, weight;
 };
 
-inline Gm2Form gm2_form(const SecondOrderGaussMarkov& t) {
-    const double c = std::sqrt((1.0 - t.zeta) * (1.0 + t.zeta));
-    return {std::asin(t.zeta), c, {t.zeta * t.w0, -t.w0 * c}, {1.0, -t.zeta / c}};
-}
+Gm2Form gm2_form(const SecondOrderGaussMarkov& t);
 
 /// The gm2 Allan variance over σ² at u = ω₀τ < 1, Re[(1 − ic)·gm_shape(λτ)] from gm_shape's series:
 /// Σ_{k≥2} (−1)^{k+1}(2^{k+2} − 4)/(k+2)!·u^k·cos((k−1)θ − kπ/2)/cos θ (→ u²/2: ADEV slope +1).
-inline double gm2_shape_series(double u, const Gm2Form& g) {
-    double p1 = u / 6.0, p2 = 8.0 * u / 6.0;  // u^k/(k+2)! and 2^{k+2}u^k/(k+2)! at k = 1
-    double sum = 0, sign = 1;
-    for (int k = 1; k < 60; ++k) {
-        sum += sign * (p2 - 4.0 * p1) * gm2_series_factor(k, g.theta);
-        if (k > 2 && (p2 + 4.0 * p1) <= 1e-17 * std::abs(sum)) break;
-        p1 *= u / (k + 3);
-        p2 *= 2.0 * u / (k + 3);
-        sign = -sign;
-    }
-    return sum / g.cos_theta;
-}
+double gm2_shape_series(double u, const Gm2Form& g);
 
 /// The sampled gm2's Allan variance over σ² at cluster size m, x = λτ0: Re[(1 − ic)·gm_discrete_shape(m, x)].
 /// gm_discrete_shape is α₁x + O(x²) with α₁ = (2m² + 1)/(3m) real, and Re[(1 − ic)α₁x] = 0 would cancel
 /// while (2m+1)|x| < 1; there the series drops it: with r = (1 − e^{−x})/x and S' the numerator series
 /// without its n = 3 term α₁m²x, gm_discrete_shape − α₁x = (S' − α₁m²x·(r − 1)(r + 1))/(m²r²).
-inline double gm2_discrete_shape(std::int64_t m, double tau0, const Gm2Form& g) {
-    const std::complex<double> x = g.lambda * tau0;
-    const double md = static_cast<double>(m);
-    if ((2.0 * md + 1.0) * std::abs(x) >= 1.0) return (g.weight * gm_discrete_shape(m, x)).real();
-    const double k3 = md + 1.0, k4 = 2.0 * md + 1.0, alpha_m2 = md * (2.0 * md * md + 1.0) / 3.0;
-    // gm_discrete_shape's series from n = 4: terms k^n·x^{n−2}/n!, k = 1, 2, m+1, 2m+1.
-    const std::complex<double> x2 = x * x / 24.0;
-    std::complex<double> p1 = x2, p2 = 16.0 * x2, p3 = k3 * k3 * k3 * k3 * x2, p4 = k4 * k4 * k4 * k4 * x2, sum = 0;
-    double sign = 1;
-    for (int n = 4; n < 80; ++n) {
-        const std::complex<double> term = sign * (-3.0 * p1 - md * p2 + 4.0 * p3 - p4);
-        sum += term;
-        if (std::abs(term) <= 1e-17 * std::abs(sum)) break;
-        const std::complex<double> step = x / static_cast<double>(n + 1);
-        p1 *= step;
-        p2 *= 2.0 * step;
-        p3 *= k3 * step;
-        p4 *= k4 * step;
-        sign = -sign;
-    }
-    std::complex<double> r_minus_1 = 0, power = 1.0;  // Σ_{i≥1} (−x)^i/(i+1)!
-    for (int i = 1; i < 40; ++i) {
-        power *= -x / static_cast<double>(i + 1);
-        r_minus_1 += power;
-        if (std::abs(power) <= 1e-17 * std::abs(r_minus_1)) break;
-    }
-    const std::complex<double> r = 1.0 + r_minus_1;
-    const std::complex<double> e = (sum - alpha_m2 * x * r_minus_1 * (r + 1.0)) / (md * md * r * r);
-    return (g.weight * e).real();
-}
+double gm2_discrete_shape(std::int64_t m, double tau0, const Gm2Form& g);
 
 /// 1 − R(t)/σ² of the gm2 at u = ω₀|t|: for u < 1 the series −Σ_{k≥2} (−u)^k·cos((k−1)θ − kπ/2)/(k!·cos θ)
 /// (→ u²/2), which does not cancel; the closed form above.
-inline double gm2_one_minus_correlation(double u, const SecondOrderGaussMarkov& t, const Gm2Form& g) {
-    if (u >= 1.0) {
-        const double b = u * g.cos_theta;
-        return 1.0 - std::exp(-t.zeta * u) * (std::cos(b) + t.zeta / g.cos_theta * std::sin(b));
-    }
-    double sum = 0, power = u;  // u^k/k!
-    for (int k = 2; k < 40; ++k) {
-        power *= u / k;
-        sum += (k % 2 ? power : -power) * gm2_series_factor(k, g.theta);
-        if (k > 2 && power <= 1e-17 * std::abs(sum)) break;
-    }
-    return sum / g.cos_theta;
-}
+double gm2_one_minus_correlation(double u, const SecondOrderGaussMarkov& t, const Gm2Form& g);
 
 /// The exact discretisation of the gm2 state (x [u], x' [u/s]) at step dt [s] (Brown & Hwang 2012, ch. 3;
 /// Van Loan 1978): Φ = e^{F·dt}, F = [0 1; −ω₀² −2ζω₀], in closed form; Qd = q∫₀^dt h hᵀ ds with
@@ -403,48 +312,7 @@ struct Gm2Step {
     double qd11, qd12, qd22;
 };
 
-inline Gm2Step gm2_step(const SecondOrderGaussMarkov& t, double dt) {
-    const double c = std::sqrt((1.0 - t.zeta) * (1.0 + t.zeta)), wd = t.w0 * c, a = t.zeta * t.w0;
-    const double e = std::exp(-a * dt), co = std::cos(wd * dt), si = std::sin(wd * dt);
-    Gm2Step s{};
-    s.phi[0][0] = e * (co + a / wd * si);
-    s.phi[0][1] = e * si / wd;
-    s.phi[1][0] = -t.w0 * t.w0 * e * si / wd;
-    s.phi[1][1] = e * (co - a / wd * si);
-    const double var = t.sigma * t.sigma, q = t.q(), u = t.w0 * dt, w2 = t.w0 * t.w0;
-    s.qd12 = 0.5 * q * s.phi[0][1] * s.phi[0][1];
-    if (u >= 1.0) {
-        s.qd11 = var * (1.0 - s.phi[0][0] * s.phi[0][0] - w2 * s.phi[0][1] * s.phi[0][1]);
-        s.qd22 = var * (w2 - s.phi[1][0] * s.phi[1][0] - w2 * s.phi[1][1] * s.phi[1][1]);
-        return s;
-    }
-    // ω₀g(s) = Σ_k δ_k v^k/k!, v = ω₀s, δ_0 = 0, δ_1 = 1, δ_{k+2} = −2ζδ_{k+1} − δ_k; g' = Σ_k δ_{k+1} v^k/k!.
-    constexpr int K = 40;
-    double g[K], gp[K], delta[K + 1], factorial = 1;
-    delta[0] = 0;
-    delta[1] = 1;
-    for (int k = 0; k + 2 <= K; ++k) delta[k + 2] = -2.0 * t.zeta * delta[k + 1] - delta[k];
-    for (int k = 0; k < K; ++k) {
-        if (k > 0) factorial *= k;
-        g[k] = delta[k] / factorial;
-        gp[k] = delta[k + 1] / factorial;
-    }
-    // ∫₀^u (Σ g_k v^k)² dv = Σ_n (Σ_{j+k=n} g_j g_k)·u^{n+1}/(n+1), and the same for g'.
-    double s11 = 0, s22 = 0, power = u;
-    for (int n = 0; n < K; ++n) {
-        double c11 = 0, c22 = 0;
-        for (int j = 0; j <= n; ++j) {
-            c11 += g[j] * g[n - j];
-            c22 += gp[j] * gp[n - j];
-        }
-        s11 += c11 * power / (n + 1);
-        s22 += c22 * power / (n + 1);
-        power *= u;
-    }
-    s.qd11 = q / (w2 * t.w0) * s11;  // q∫g² ds = (q/ω₀³)∫(ω₀g)² dv
-    s.qd22 = q / t.w0 * s22;
-    return s;
-}
+Gm2Step gm2_step(const SecondOrderGaussMarkov& t, double dt);
 
 }  // namespace detail::models
 
@@ -452,88 +320,50 @@ inline Gm2Step gm2_step(const SecondOrderGaussMarkov& t, double dt) {
 // Continuous-time Allan variance [u²] at cluster time tau [s] (> 0).
 
 /// 3Q²/τ². IEEE Std 952-1997 Annex C (quantization noise).
-inline double avar(const Quantization& t, double tau) {
-    detail::models::check(t);
-    detail::models::check_tau(tau, "avar");
-    return 3.0 * t.Q * t.Q / (tau * tau);
-}
+double avar(const Quantization& t, double tau);
 
 /// N²/τ. IEEE Std 952-1997 Annex C (angle random walk); Niu et al. 2013, Table 1.
-inline double avar(const WhiteNoise& t, double tau) {
-    detail::models::check(t);
-    detail::models::check_tau(tau, "avar");
-    return t.N * t.N / tau;
-}
+double avar(const WhiteNoise& t, double tau);
 
 /// 2B²ln2/π, independent of τ. IEEE Std 952-1997 Annex C (bias instability); Niu et al. 2013, Table 1.
 /// IEEE 952 derives it for a 1/f PSD cut off below f_c and quotes this flat part (τ ≫ 1/f_c); for the
 /// PSD B²/(πf) without cut-off (psd() here) it is exact at every τ, since ∫₀^∞ sin⁴u/u³ du = ln 2.
-inline double avar(const FlickerNoise& t, double tau) {
-    detail::models::check(t);
-    detail::models::check_tau(tau, "avar");
-    return 2.0 * t.B * t.B * detail::ln2 / detail::pi;
-}
+double avar(const FlickerNoise& t, double tau);
 
 /// K²τ/3. IEEE Std 952-1997 Annex C (rate random walk); Niu et al. 2013, Table 1.
-inline double avar(const RandomWalk& t, double tau) {
-    detail::models::check(t);
-    detail::models::check_tau(tau, "avar");
-    return t.K * t.K * tau / 3.0;
-}
+double avar(const RandomWalk& t, double tau);
 
 /// R²τ²/2. IEEE Std 952-1997 Annex C (rate ramp).
-inline double avar(const RateRamp& t, double tau) {
-    detail::models::check(t);
-    detail::models::check_tau(tau, "avar");
-    return t.R * t.R * tau * tau / 2.0;
-}
+double avar(const RateRamp& t, double tau);
 
 /// (q·Tc)²/T·[1 − Tc/(2T)(3 − 4e^{−T/Tc} + e^{−2T/Tc})] with q = σ·√(2/Tc). IEEE Std 952-1997
 /// Annex C (correlated noise); Niu et al. 2013, Table 1, with σ = q·√(Tc/2) (docs/design.md §3).
 /// A series expansion below T = Tc/2 keeps full relative accuracy as T/Tc → 0 (→ q²T/3).
-inline double avar(const GaussMarkov& t, double tau) {
-    detail::models::check(t);
-    detail::models::check_tau(tau, "avar");
-    return t.sigma * t.sigma * detail::models::gm_shape(tau / t.tc);
-}
+double avar(const GaussMarkov& t, double tau);
 
 /// σ²·Re[(1 − ic)·gm_shape(λτ)], λ = ζω₀ − iω_d, c = ζ/√(1−ζ²): the first-order GM's form continued to the
 /// complex rate λ of R(t) = σ²Re[(1 − ic)e^{−λ|t|}] (Brown & Hwang 2012, ch. 2, for R; docs/design.md §3 for AVAR
 /// as a linear functional of R). → σ²(ω₀τ)²/2 for ω₀τ ≪ 1 (slope +1 in ADEV: the process is smooth),
 /// → 4ζσ²/(ω₀τ) for ω₀τ ≫ 1 (white, N² = G(0)/2). Below ω₀τ = 1 a real series that drops the term which
 /// cancels exactly (see gm2_shape_series), so the relative accuracy holds as ω₀τ → 0.
-inline double avar(const SecondOrderGaussMarkov& t, double tau) {
-    detail::models::check(t);
-    detail::models::check_tau(tau, "avar");
-    const auto g = detail::models::gm2_form(t);
-    const double u = t.w0 * tau;
-    const double shape = u < 1.0 ? detail::models::gm2_shape_series(u, g)
-                                 : (g.weight * detail::models::gm_shape(g.lambda * tau)).real();
-    return t.sigma * t.sigma * shape;
-}
+double avar(const SecondOrderGaussMarkov& t, double tau);
 
 /// A²·sin⁴(πf0τ)/(πf0τ)². IEEE Std 952-1997 Annex C (sinusoidal noise), amplitude A = Ω0;
 /// it is the Allan integral of the line (A²/2)·δ(f − f0). 0 for f0 = 0 (a random constant).
-inline double avar(const Sinusoid& t, double tau) {
-    detail::models::check(t);
-    detail::models::check_tau(tau, "avar");
-    if (t.f0 == 0) return 0;
-    const double s = detail::models::sin_pi(t.f0 * tau), x = detail::pi * t.f0 * tau;
-    return t.A * t.A * (s * s) * (s * s) / (x * x);
-}
+double avar(const Sinusoid& t, double tau);
 
 // ---------------------------------------------------------------------------------------------------------
 // Whether a term has an exact discrete-time Allan variance: every term now (flicker's is the Kasdin–Walter
 // process's); kept so that callers written for a term without one keep compiling.
 
-inline bool has_discrete_avar(const Quantization&) { return true; }
-inline bool has_discrete_avar(const WhiteNoise&) { return true; }
-inline bool has_discrete_avar(const FlickerNoise&) { return true; }
-inline bool has_discrete_avar(const RandomWalk&) { return true; }
-inline bool has_discrete_avar(const RateRamp&) { return true; }
-inline bool has_discrete_avar(const GaussMarkov&) { return true; }
-inline bool has_discrete_avar(const Sinusoid&) { return true; }
-inline bool has_discrete_avar(const SecondOrderGaussMarkov&) { return true; }
+bool has_discrete_avar(const Quantization&);
+bool has_discrete_avar(const WhiteNoise&);
+bool has_discrete_avar(const FlickerNoise&);
+bool has_discrete_avar(const RandomWalk&);
+bool has_discrete_avar(const RateRamp&);
+bool has_discrete_avar(const GaussMarkov&);
+bool has_discrete_avar(const Sinusoid&);
+bool has_discrete_avar(const SecondOrderGaussMarkov&);
 
 // ---------------------------------------------------------------------------------------------------------
 // Exact Allan variance [u²] of the sampled series (sample interval tau0 [s] > 0) at cluster size m >= 1,
@@ -541,41 +371,16 @@ inline bool has_discrete_avar(const SecondOrderGaussMarkov&) { return true; }
 
 /// 3Q²/(mτ0)², the same as the continuous form. Derived: with y_k = (θ_{k+1} − θ_k)/τ0, θ white of
 /// variance Q², adjacent cluster means differ by (θ_{2m} − 2θ_m + θ_0)/(mτ0), of variance 6Q²/(mτ0)².
-inline double avar_discrete(const Quantization& t, std::int64_t m, double tau0) {
-    detail::models::check(t);
-    detail::models::check_cluster(m, tau0, "avar_discrete");
-    const double tau = static_cast<double>(m) * tau0;
-    return 3.0 * t.Q * t.Q / (tau * tau);
-}
+double avar_discrete(const Quantization& t, std::int64_t m, double tau0);
 
 /// N²/(mτ0): the variance of a mean of m independent samples of variance N²/τ0.
-inline double avar_discrete(const WhiteNoise& t, std::int64_t m, double tau0) {
-    detail::models::check(t);
-    detail::models::check_cluster(m, tau0, "avar_discrete");
-    return t.N * t.N / (static_cast<double>(m) * tau0);
-}
+double avar_discrete(const WhiteNoise& t, std::int64_t m, double tau0);
 
 namespace detail::models {
 
 /// ∫₀^{π/2} sin⁴(mx)/sin³x dx by Simpson's rule (cached per m, thread-local), for m <= kasdin_largest_m.
 constexpr std::int64_t kasdin_largest_m = 256;
-inline double kasdin_flicker_integral(std::int64_t m) {
-    thread_local std::vector<double> integral(kasdin_largest_m + 1, -1.0);
-    double& I = integral[static_cast<std::size_t>(m)];
-    if (I < 0) {
-        const std::int64_t n = 2 * (100 * m + 1000);  // even; ≥ 200 intervals per period of sin(mx)
-        const double h = pi / 2 / static_cast<double>(n), md = static_cast<double>(m);
-        auto f = [&](std::int64_t i) {
-            if (i == 0) return 0.0;  // the integrand → m⁴x ⁴/x³ → 0
-            const double x = h * static_cast<double>(i), s = std::sin(md * x), d = std::sin(x);
-            return s * s * s * s / (d * d * d);
-        };
-        double sum = f(0) + f(n);
-        for (std::int64_t i = 1; i < n; ++i) sum += f(i) * (i % 2 ? 4.0 : 2.0);
-        I = sum * h / 3;
-    }
-    return I;
-}
+double kasdin_flicker_integral(std::int64_t m);
 
 }  // namespace detail::models
 
@@ -584,278 +389,132 @@ inline double kasdin_flicker_integral(std::int64_t m) {
 /// = (2B²/(πm²))·∫₀^{π/2} sin⁴(mx)/sin³x dx. It is 2B²/π at m = 1, 1/ln 2 times the continuous plateau,
 /// and within 3e-5 of the plateau 2B²ln2/π from m = 256 on, where the plateau is returned. Unlike the
 /// other terms' forms this one depends on how the flicker series is made; it is that of simulate().
-inline double avar_discrete(const FlickerNoise& t, std::int64_t m, double tau0) {
-    detail::models::check(t);
-    detail::models::check_cluster(m, tau0, "avar_discrete");
-    if (m > detail::models::kasdin_largest_m) return avar(t, static_cast<double>(m) * tau0);
-    return 2 * t.B * t.B / (detail::pi * static_cast<double>(m * m)) * detail::models::kasdin_flicker_integral(m);
-}
+double avar_discrete(const FlickerNoise& t, std::int64_t m, double tau0);
 
 /// K²τ0(2m² + 1)/(6m), the sampled random walk with increments of variance K²τ0 (docs/design.md §3).
-inline double avar_discrete(const RandomWalk& t, std::int64_t m, double tau0) {
-    detail::models::check(t);
-    detail::models::check_cluster(m, tau0, "avar_discrete");
-    const double md = static_cast<double>(m);
-    return t.K * t.K * tau0 * (2.0 * md * md + 1.0) / (6.0 * md);
-}
+double avar_discrete(const RandomWalk& t, std::int64_t m, double tau0);
 
 /// R²(mτ0)²/2: adjacent cluster means of y_k = R·τ0·k differ by R·m·τ0 exactly.
-inline double avar_discrete(const RateRamp& t, std::int64_t m, double tau0) {
-    detail::models::check(t);
-    detail::models::check_cluster(m, tau0, "avar_discrete");
-    const double tau = static_cast<double>(m) * tau0;
-    return t.R * t.R * tau * tau / 2.0;
-}
+double avar_discrete(const RateRamp& t, std::int64_t m, double tau0);
 
 /// σ²(1−φ²)(m − 3φ − mφ² + 4φ^{m+1} − φ^{2m+1}) / (m²(1−φ)²(1−φ²)), φ = e^{−τ0/Tc}: the AR(1)
 /// series sampled from the process (docs/design.md §3). Evaluated without cancellation for τ0, mτ0 ≪ Tc.
-inline double avar_discrete(const GaussMarkov& t, std::int64_t m, double tau0) {
-    detail::models::check(t);
-    detail::models::check_cluster(m, tau0, "avar_discrete");
-    return t.sigma * t.sigma * detail::models::gm_discrete_shape(m, tau0 / t.tc);
-}
+double avar_discrete(const GaussMarkov& t, std::int64_t m, double tau0);
 
 /// σ²·Re[(1 − ic)·D(m, λτ0)], D the AR(1) form above at the complex φ = e^{−λτ0}: the samples x(kτ0) of
 /// the gm2 process taken as rate data, R(k) = σ²Re[(1 − ic)φ^{|k|}] in docs/design.md §3's sum (a geometric
 /// series, valid for complex φ). Evaluated without the cancellation of its first-order term while
 /// (2m+1)ω₀τ0 < 1 (gm2_discrete_shape).
-inline double avar_discrete(const SecondOrderGaussMarkov& t, std::int64_t m, double tau0) {
-    detail::models::check(t);
-    detail::models::check_cluster(m, tau0, "avar_discrete");
-    return t.sigma * t.sigma * detail::models::gm2_discrete_shape(m, tau0, detail::models::gm2_form(t));
-}
+double avar_discrete(const SecondOrderGaussMarkov& t, std::int64_t m, double tau0);
 
 /// A²·sin⁴(πf0mτ0)/(m·sin(πf0τ0))², the sinusoid sampled at τ0 with a uniform random phase; derived:
 /// a cluster mean is A·sin(mθ/2)/(m·sin(θ/2))·cos(·), θ = 2πf0τ0, and adjacent ones are mθ apart in phase.
 /// Tends to the continuous form as τ0 → 0; 0 when f0·τ0 is an integer (the samples are constant).
-inline double avar_discrete(const Sinusoid& t, std::int64_t m, double tau0) {
-    detail::models::check(t);
-    detail::models::check_cluster(m, tau0, "avar_discrete");
-    const double r = t.f0 * tau0 - std::nearbyint(t.f0 * tau0);  // the aliased frequency, in cycles/sample
-    if (r == 0) return 0;
-    const double md = static_cast<double>(m);
-    const double s1 = detail::models::sin_pi(r), sm = detail::models::sin_pi(md * r);
-    const double ratio = sm / (md * s1);
-    return t.A * t.A * (sm * sm) * (ratio * ratio);
-}
+double avar_discrete(const Sinusoid& t, std::int64_t m, double tau0);
 
 // ---------------------------------------------------------------------------------------------------------
 // One-sided PSD [u²/Hz] at frequency f [Hz] (> 0), docs/design.md §2: the continuous-time PSD whose Allan
 // integral σ²(τ) = 2∫₀^∞ G(f)·sin⁴(πfτ)/(πfτ)² df is avar().
 
 /// 2N². IEEE Std 952-1997 Annex C (one-sided form of docs/design.md §2).
-inline double psd(const WhiteNoise& t, double f) {
-    detail::models::check(t);
-    detail::models::check_frequency(f, "psd");
-    return 2.0 * t.N * t.N;
-}
+double psd(const WhiteNoise& t, double f);
 
 /// B²/(πf). IEEE Std 952-1997 Annex C without its low-frequency cut-off (docs/design.md §2).
-inline double psd(const FlickerNoise& t, double f) {
-    detail::models::check(t);
-    detail::models::check_frequency(f, "psd");
-    return t.B * t.B / (detail::pi * f);
-}
+double psd(const FlickerNoise& t, double f);
 
 /// 2K²/(2πf)². IEEE Std 952-1997 Annex C (docs/design.md §2).
-inline double psd(const RandomWalk& t, double f) {
-    detail::models::check(t);
-    detail::models::check_frequency(f, "psd");
-    const double w = 6.283185307179586 * f;
-    return 2.0 * t.K * t.K / (w * w);
-}
+double psd(const RandomWalk& t, double f);
 
 /// 4σ²Tc/(1 + (2πfTc)²) = 2(q·Tc)²/(1 + (2πfTc)²). IEEE Std 952-1997 Annex C (docs/design.md §2).
-inline double psd(const GaussMarkov& t, double f) {
-    detail::models::check(t);
-    detail::models::check_frequency(f, "psd");
-    const double w = 6.283185307179586 * f * t.tc;
-    return 4.0 * t.sigma * t.sigma * t.tc / (1.0 + w * w);
-}
+double psd(const GaussMarkov& t, double f);
 
 /// 8ζω₀³σ²/((ω₀² − ω²)² + 4ζ²ω₀²ω²), ω = 2πf: twice the two-sided PSD q/|ω₀² − ω² + 2iζω₀ω|² of the
 /// oscillator driven by white noise of intensity q = 4ζω₀³σ² (Brown & Hwang 2012, ch. 2); ∫₀^∞ G df = σ².
-inline double psd(const SecondOrderGaussMarkov& t, double f) {
-    detail::models::check(t);
-    detail::models::check_frequency(f, "psd");
-    const double w = 6.283185307179586 * f, d = (t.w0 - w) * (t.w0 + w), b = 2.0 * t.zeta * t.w0 * w;
-    return 2.0 * t.q() / (d * d + b * b);
-}
+double psd(const SecondOrderGaussMarkov& t, double f);
 
 /// 2Q²τ0(2πf)² for f <= 1/(2τ0), 0 above: IEEE Std 952-1997 Annex C (quantization noise), band-limited at the Nyquist
 /// frequency of the sample interval tau0 [s] (> 0). Its Allan integral is exactly 3Q²/τ² at τ = m·τ0.
 /// (The periodogram of the sampled series y_k = (θ_{k+1} − θ_k)/τ0 tends to (8Q²/τ0)·sin²(πfτ0), the
 /// same at f ≪ 1/τ0 and lower by the factor (sin(πfτ0)/(πfτ0))² towards 1/(2τ0).)
-inline double psd(const Quantization& t, double f, double tau0) {
-    detail::models::check(t);
-    detail::models::check_frequency(f, "psd");
-    detail::models::require_positive(tau0, "psd", "tau0", " s");
-    if (f > 0.5 / tau0) return 0;
-    const double w = 6.283185307179586 * f;
-    return 2.0 * t.Q * t.Q * tau0 * w * w;
-}
+double psd(const Quantization& t, double f, double tau0);
 
 /// A sinusoid has no density: its power A²/2 is a line at f0 (spectral_line()). psd() returns the
 /// continuous part of its spectrum, which is 0 at every f, so that a model's psd() is the density
 /// of its continuous part and its lines are listed apart (spectral_lines()).
-inline double psd(const Sinusoid& t, double f) {
-    detail::models::check(t);
-    detail::models::check_frequency(f, "psd");
-    return 0;
-}
+double psd(const Sinusoid& t, double f);
 
 /// The line of a sinusoid of random phase: power A²/2 [u²] at f0 [Hz] (its autocovariance
 /// (A²/2)·cos(2πf0·lag)); its Allan integral gives avar().
-inline SpectralLine spectral_line(const Sinusoid& t) {
-    detail::models::check(t);
-    return {t.f0, t.A * t.A / 2.0};
-}
+SpectralLine spectral_line(const Sinusoid& t);
 
 /// A rate ramp is deterministic and non-stationary: it has no PSD. Always throws invalid_argument.
-inline double psd(const RateRamp& t, double f) {
-    detail::models::check(t);
-    detail::models::check_frequency(f, "psd");
-    detail::throw_invalid_argument("psd: a rate ramp (deterministic drift) has no power spectral density");
-}
+double psd(const RateRamp& t, double f);
 
 /// Quantization's PSD depends on the sample interval: always throws invalid_argument, pointing to
 /// psd(const Quantization&, f, tau0).
-inline double psd(const Quantization& t, double f) {
-    detail::models::check(t);
-    detail::models::check_frequency(f, "psd");
-    detail::throw_invalid_argument("psd: quantization noise is band-limited by the sample interval; use psd(term, f, tau0)");
-}
+double psd(const Quantization& t, double f);
 
 // ---------------------------------------------------------------------------------------------------------
 // Autocovariances [u²] at a lag [s] (any sign; R is even).
 
 /// σ²·e^{−|lag|/Tc} (docs/design.md §3).
-inline double autocovariance(const GaussMarkov& t, double lag) {
-    detail::models::check(t);
-    if (!std::isfinite(lag)) detail::throw_invalid_argument("autocovariance: the lag must be finite, got " + detail::models::number(lag) + " s");
-    return t.sigma * t.sigma * std::exp(-std::abs(lag) / t.tc);
-}
+double autocovariance(const GaussMarkov& t, double lag);
 
 /// σ²·e^{−ζω₀|t|}(cos ω_d t + ζ/√(1−ζ²)·sin ω_d|t|), ω_d = ω₀√(1−ζ²) (Brown & Hwang 2012, ch. 2).
-inline double autocovariance(const SecondOrderGaussMarkov& t, double lag) {
-    detail::models::check(t);
-    if (!std::isfinite(lag)) detail::throw_invalid_argument("autocovariance: the lag must be finite, got " + detail::models::number(lag) + " s");
-    const auto g = detail::models::gm2_form(t);
-    const double u = t.w0 * std::abs(lag), b = u * g.cos_theta;
-    return t.sigma * t.sigma * std::exp(-t.zeta * u) * (std::cos(b) + t.zeta / g.cos_theta * std::sin(b));
-}
+double autocovariance(const SecondOrderGaussMarkov& t, double lag);
 
 /// The structure function E[(x(t + lag) − x(t))²] = 2(R(0) − R(lag)) [u²] of the gm2, without the
 /// cancellation of R(0) − R(lag) for small ω₀|lag| (a series there; → σ²ω₀²lag²).
-inline double structure_function(const SecondOrderGaussMarkov& t, double lag) {
-    detail::models::check(t);
-    if (!std::isfinite(lag)) detail::throw_invalid_argument("structure_function: the lag must be finite, got " + detail::models::number(lag) + " s");
-    return 2.0 * t.sigma * t.sigma * detail::models::gm2_one_minus_correlation(t.w0 * std::abs(lag), t, detail::models::gm2_form(t));
-}
+double structure_function(const SecondOrderGaussMarkov& t, double lag);
 
 // ---------------------------------------------------------------------------------------------------------
 // The same for a Term (the variant) and for a Model (the sum over its terms; an empty model gives 0).
 
 /// The SPEC name of a term (docs/design.md §4): "quant", "white", "flicker", "rw", "ramp", "gm", "sine" or "gm2"
 /// (TermTraits<T>::name).
-inline std::string term_name(const Term& term) { return term_info(term).name; }
+std::string term_name(const Term& term);
 
-inline double avar(const Term& term, double tau) {
-    return std::visit([tau](const auto& t) { return avar(t, tau); }, term);
-}
+double avar(const Term& term, double tau);
 
-inline bool has_discrete_avar(const Term& term) {
-    return std::visit([](const auto& t) { return has_discrete_avar(t); }, term);
-}
+bool has_discrete_avar(const Term& term);
 
-inline double avar_discrete(const Term& term, std::int64_t m, double tau0) {
-    return std::visit([m, tau0](const auto& t) { return avar_discrete(t, m, tau0); }, term);
-}
+double avar_discrete(const Term& term, std::int64_t m, double tau0);
 
 /// PSD of a term [u²/Hz]; throws invalid_argument for a ramp (no PSD) and for quantization (needs tau0).
-inline double psd(const Term& term, double f) {
-    return std::visit([f](const auto& t) { return psd(t, f); }, term);
-}
+double psd(const Term& term, double f);
 
 /// PSD of a term [u²/Hz] of a series sampled at tau0 [s]: tau0 enters quantization only.
-inline double psd(const Term& term, double f, double tau0) {
-    detail::models::require_positive(tau0, "psd", "tau0", " s");
-    return std::visit(
-        [f, tau0](const auto& t) {
-            if constexpr (std::is_same_v<std::decay_t<decltype(t)>, Quantization>) return psd(t, f, tau0);
-            else return psd(t, f);
-        },
-        term);
-}
+double psd(const Term& term, double f, double tau0);
 
 /// Σ avar of the terms [u²] at tau [s] (> 0).
-inline double avar(const Model& model, double tau) {
-    detail::models::check_tau(tau, "avar");
-    double sum = 0;
-    for (const Term& t : model.terms) sum += avar(t, tau);
-    return sum;
-}
+double avar(const Model& model, double tau);
 
 /// Whether every term of the model has a discrete form.
-inline bool has_discrete_avar(const Model& model) {
-    for (const Term& t : model.terms)
-        if (!has_discrete_avar(t)) return false;
-    return true;
-}
+bool has_discrete_avar(const Model& model);
 
 /// Σ avar_discrete of the terms [u²].
-inline double avar_discrete(const Model& model, std::int64_t m, double tau0) {
-    detail::models::check_cluster(m, tau0, "avar_discrete");
-    double sum = 0;
-    for (const Term& t : model.terms) sum += avar_discrete(t, m, tau0);
-    return sum;
-}
+double avar_discrete(const Model& model, std::int64_t m, double tau0);
 
 /// Σ psd of the terms [u²/Hz] at f [Hz]: the continuous part (sinusoids are lines, spectral_lines()).
 /// Throws invalid_argument for a model with a ramp (no PSD) or with quantization (use the tau0 overload).
-inline double psd(const Model& model, double f) {
-    detail::models::check_frequency(f, "psd");
-    double sum = 0;
-    for (const Term& t : model.terms) sum += psd(t, f);
-    return sum;
-}
+double psd(const Model& model, double f);
 
 /// As above for a series sampled at tau0 [s] (> 0), which quantization needs (0 above 1/(2τ0)).
-inline double psd(const Model& model, double f, double tau0) {
-    detail::models::check_frequency(f, "psd");
-    detail::models::require_positive(tau0, "psd", "tau0", " s");
-    double sum = 0;
-    for (const Term& t : model.terms) sum += psd(t, f, tau0);
-    return sum;
-}
+double psd(const Model& model, double f, double tau0);
 
 /// The model of the series multiplied by k (a change of data unit, e.g. k = 1000 for m → mm): every
 /// amplitude scales by |k| (N, B, K, Q, R, σ, A: ParameterRole::amplitude), times and frequencies (Tc, ω₀,
 /// f0) and shapes (ζ) are kept, so every AVAR scales by k².
-inline Model scaled(const Model& model, double k) {
-    const double a = std::abs(k);
-    Model out = model;
-    for (Term& t : out.terms)
-        for (const ParameterRef& p : parameters(t))
-            if (p.role == ParameterRole::amplitude) *p.value *= a;
-    return out;
-}
+Model scaled(const Model& model, double k);
 
 /// The terms of a model that have a spectral density: all but ramps (deterministic, no PSD) and sinusoids
 /// (lines, spectral_lines()). Its psd() is the model's density wherever the model has one.
-inline Model continuous_spectrum(const Model& model) {
-    Model out;
-    for (const Term& t : model.terms)
-        if (!std::holds_alternative<RateRamp>(t) && !std::holds_alternative<Sinusoid>(t)) out.terms.push_back(t);
-    return out;
-}
+Model continuous_spectrum(const Model& model);
 
 /// The spectral lines of a model (one per sinusoid, in term order).
-inline std::vector<SpectralLine> spectral_lines(const Model& model) {
-    std::vector<SpectralLine> lines;
-    for (const Term& t : model.terms)
-        if (const auto* s = std::get_if<Sinusoid>(&t)) lines.push_back(spectral_line(*s));
-    return lines;
-}
+std::vector<SpectralLine> spectral_lines(const Model& model);
+
+/// x with 9 significant digits (e.g. "0.0153", "1.5e-09"), as the library's messages write numbers.
+std::string format_number(double x);
 
 }  // namespace allan

@@ -50,6 +50,7 @@
 #include <allan/detail/term_sums.hpp>
 #include <allan/error.hpp>
 #include <allan/scalar_traits.hpp>
+#include <allan/series_view.hpp>
 
 #include <Eigen/Core>
 
@@ -88,29 +89,9 @@ struct MaskedSeries {
 };
 
 /// Lag-1 autocorrelation r1 = Σ (x_k − x̄)(x_{k+1} − x̄) / Σ (x_k − x̄)² (Riley & Greenhall 2004, eq. 2).
-inline double lag1_autocorrelation(const MaskedSeries& s) {
-    double mean = 0;
-    std::int64_t count = 0;
-    for (std::size_t k = 0; k < s.v.size(); ++k)
-        if (s.ok[k]) mean += s.v[k], ++count;
-    mean /= static_cast<double>(count);
-    double num = 0, den = 0;
-    for (std::size_t k = 0; k < s.v.size(); ++k) {
-        if (!s.ok[k]) continue;
-        den += (s.v[k] - mean) * (s.v[k] - mean);
-        if (k + 1 < s.v.size() && s.ok[k + 1]) num += (s.v[k] - mean) * (s.v[k + 1] - mean);
-    }
-    return den > 0 ? num / den : 0.0;
-}
+double lag1_autocorrelation(const MaskedSeries& s);
 
-inline MaskedSeries difference(const MaskedSeries& s) {
-    MaskedSeries d;
-    for (std::size_t k = 0; k + 1 < s.v.size(); ++k) {
-        d.v.push_back(s.v[k + 1] - s.v[k]);
-        d.ok.push_back(static_cast<char>(s.ok[k] && s.ok[k + 1]));
-    }
-    return d;
-}
+MaskedSeries difference(const MaskedSeries& s);
 
 /// The series the lag-1 method works on at cluster size m: phase points x_0, x_m, x_2m, … (phase data) or
 /// cluster averages of y, up to a constant factor (rate data).
@@ -134,38 +115,17 @@ MaskedSeries series_at(const PhaseSeries<Acc>& s, std::int64_t m) {
     return r;
 }
 
-inline int clamp_alpha(int alpha) { return std::clamp(alpha, -2, 2); }
+int clamp_alpha(int alpha);
 
 /// Riley & Greenhall 2004: difference until ρ < 0.25 or d = dmax (no detrend: see the file comment).
-inline NoiseId lag1_noise_id(MaskedSeries x, bool phase, int dmax) {
-    for (int d = 0;; ++d) {
-        const double r1 = lag1_autocorrelation(x);
-        const double rho = r1 / (1.0 + r1);
-        if (rho < 0.25 || d >= dmax) {
-            NoiseId id;
-            id.alpha = clamp_alpha(static_cast<int>(-std::nearbyint(2.0 * rho)) - 2 * d + (phase ? 2 : 0));
-            id.method = NoiseIdMethod::lag1_acf;
-            id.differences = d;
-            id.rho = rho;
-            return id;
-        }
-        x = difference(x);
-    }
-}
+NoiseId lag1_noise_id(MaskedSeries x, bool phase, int dmax);
 
 /// Expected B1 for N frequency averages and the exponent μ of σ²(τ) ∝ τ^μ (NIST SP 1065 §5.5.2, eq. 72).
-inline double b1_expected(double n, int mu) {
-    if (mu == 0) return n * std::log(n) / (2.0 * (n - 1.0) * std::log(2.0));
-    return n * (1.0 - std::pow(n, mu)) / (2.0 * (n - 1.0) * (1.0 - std::pow(2.0, mu)));
-}
+double b1_expected(double n, int mu);
 
 /// R(n) = MVAR/AVAR expected for white PM (1/m) and flicker PM (f_h = 1/(2τ0)) (SP 1065 §5.5.3, Table 5 forms).
-inline double rn_expected_white_pm(double m) { return 1.0 / m; }
-inline double rn_expected_flicker_pm(double m) {
-    const double avar = (1.038 + 3.0 * std::log(2.0 * pi * 0.5 * m)) / (4.0 * pi * pi);
-    const double mvar = 3.0 * std::log(256.0 / 27.0) / (8.0 * pi * pi);
-    return mvar / avar;
-}
+double rn_expected_white_pm(double m);
+double rn_expected_flicker_pm(double m);
 
 /// Σ t_j² of the modified Allan variance at m on a gap-free series without prefix arrays (the R(n) test
 /// needs it at a few large m only): t_j = Σ_{i=j}^{j+m−1} (x_{i+2m} − 2x_{i+m} + x_i) (SP 1065 eq. 15) and
@@ -437,11 +397,7 @@ struct RnThresholds {
     double white, flicker;
     int alpha(double rn) const { return rn < white ? 2 : rn < flicker ? 1 : 0; }
 };
-inline RnThresholds rn_thresholds(std::int64_t m) {
-    const double md = static_cast<double>(m);
-    const double flicker = rn_expected_flicker_pm(md);
-    return {std::sqrt(rn_expected_white_pm(md) * flicker), std::sqrt(flicker * 0.5)};
-}
+RnThresholds rn_thresholds(std::int64_t m);
 
 /// R(n) = MVAR/AVAR from the modified sums and the Allan sums at m.
 template <class Acc>
@@ -474,39 +430,15 @@ inline constexpr double rn_margin = 1e-6;
 /// threshold. A verdict the scan cannot make (R(n) within 1e-6 of a threshold) is left to the exact sums.
 /// R(n) above which the verdict is white FM beyond doubt, and the Σt² of `total` terms that reaches a little
 /// more (the scan's stop, so that rn_alpha_fast's check passes where it stops).
-inline double rn_above(std::int64_t m) {
-    const RnThresholds thresholds = rn_thresholds(m);
-    return std::max(thresholds.white, thresholds.flicker) * (1.0 + rn_margin);
-}
-inline double rn_stop_sum(std::int64_t m, std::int64_t total, const TermSum<double>& adev_terms) {
-    const double md = static_cast<double>(m);
-    return rn_above(m) * (1.0 + 4.0 * rn_fast_tolerance) * md * md * static_cast<double>(total) *
-           (adev_terms.sum / static_cast<double>(adev_terms.n));
-}
+double rn_above(std::int64_t m);
+double rn_stop_sum(std::int64_t m, std::int64_t total, const TermSum<double>& adev_terms);
 
 /// `max_abs_x`: max |x_k| when the caller has it (modified_scan_sum), else −1. `lower`: the block lower bound of
 /// Σt² (modified_scan.hpp) when the caller built it; where it reaches the stop value (blocks of m/4 terms: ~4N/m
 /// lookups, about 1 % of a PM scan where it fails) the verdict is white FM without a scan, as the scan's early
 /// stop would give it.
-inline int rn_alpha_fast(const PhaseSeries<double>& s, std::int64_t m, const TermSum<double>& adev_terms,
-                         double max_abs_x = -1, const ModifiedSumLowerBound* lower = nullptr) {
-    const RnThresholds thresholds = rn_thresholds(m);
-    const std::int64_t total = s.points() - 3 * m + 1;
-    if (total <= 0) return 2;  // no modified term: as rn_alpha_exact
-    const double above = rn_above(m);
-    const double stop = rn_stop_sum(m, total, adev_terms);
-    if (lower && (*lower)(m, std::max<std::int64_t>(1, m / 4)) >= stop) return 0;
-    ModifiedScan scan = modified_scan_sum(s, m, stop, false, max_abs_x);
-    // The bound from max |x| is loose where the phase drifts far (its steps are much smaller than x): gather them.
-    if (!(scan.relative_error <= rn_fast_tolerance) && max_abs_x >= 0)
-        scan = modified_scan_sum(s, m, stop);
-    if (!(scan.relative_error <= rn_fast_tolerance)) return NoiseIdContext<double>::rn_undecided;
-    const double rn = rn_ratio(scan.sum, total, adev_terms, m);  // of the partial sum when stopped early
-    if (!scan.complete()) return rn * (1.0 - rn_fast_tolerance) >= above ? 0 : NoiseIdContext<double>::rn_undecided;
-    for (double threshold : {thresholds.white, thresholds.flicker})
-        if (!(std::abs(rn - threshold) > rn_margin * threshold)) return NoiseIdContext<double>::rn_undecided;
-    return thresholds.alpha(rn);
-}
+int rn_alpha_fast(const PhaseSeries<double>& s, std::int64_t m, const TermSum<double>& adev_terms,
+                         double max_abs_x = -1, const ModifiedSumLowerBound* lower = nullptr);
 
 /// R(n)'s α at m: kept, else the fast verdict, else the exact one.
 template <class Acc>
@@ -539,11 +471,7 @@ NoiseId b1_noise_id(NoiseIdContext<Acc>& context, std::int64_t m, bool overlappi
 }
 
 /// The largest power of two below m (the ladder rung under m), or 0 for m = 1.
-inline std::int64_t rung_below(std::int64_t m) {
-    std::int64_t r = 1;
-    while (r * 2 < m) r *= 2;
-    return m > 1 ? r : 0;
-}
+std::int64_t rung_below(std::int64_t m);
 
 template <class Acc>
 NoiseId identify_noise(NoiseIdContext<Acc>& context, std::int64_t m, int dmax, bool overlapping);
@@ -634,5 +562,8 @@ NoiseId identify_noise(const Eigen::DenseBase<Derived>& data, std::int64_t m, Da
     detail::NoiseIdContext<Acc> context(s);
     return detail::identify_noise(context, m, dmax, overlapping);
 }
+
+// The same statistics of a std::vector, a pointer and a length, a std::span (series_view.hpp).
+ALLAN_SERIES_INPUTS(identify_noise)
 
 }  // namespace allan

@@ -22,6 +22,7 @@
 /// Scale invariant: multiplying the series by any k multiplies the step by |k| and changes nothing else.
 
 #include <allan/parallel.hpp>
+#include <allan/series_view.hpp>
 
 #include <Eigen/Core>
 
@@ -49,28 +50,11 @@ constexpr double significant_fraction = 0.05;  ///< of the sd: the smallest step
 constexpr std::int64_t min_samples = 10;       ///< fewer finite values say nothing
 
 /// The first value of each level of the sorted values `v`, neighbours within `merge` joined.
-inline std::vector<double> levels(const std::vector<double>& v, double merge) {
-    std::vector<double> out{v.front()};
-    for (std::size_t i = 1; i < v.size(); ++i)
-        if (v[i] - v[i - 1] > merge) out.push_back(v[i]);
-    return out;
-}
+std::vector<double> levels(const std::vector<double>& v, double merge);
 
 /// The step q of which every gap between the levels is a whole multiple (rule 3), or 0 when none is;
 /// `jitter` is the float error a level may carry.
-inline double lattice_step(const std::vector<double>& level, double jitter) {
-    double smallest = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 1; i < level.size(); ++i) smallest = std::min(smallest, level[i] - level[i - 1]);
-    double multiples = 0;
-    for (std::size_t i = 1; i < level.size(); ++i) multiples += std::round((level[i] - level[i - 1]) / smallest);
-    const double q = (level.back() - level.front()) / multiples;
-    const double tolerance = lattice_tolerance * q + 2 * jitter;
-    for (std::size_t i = 1; i < level.size(); ++i) {
-        const double gap = level[i] - level[i - 1];
-        if (std::abs(gap - std::round(gap / q) * q) > tolerance) return 0;
-    }
-    return q;
-}
+double lattice_step(const std::vector<double>& level, double jitter);
 
 
 /// The levels of the finite values of x without sorting them (rule 1), when that is cheap: buckets of
@@ -182,18 +166,7 @@ Moments moments(const Eigen::DenseBase<Derived>& x, Eigen::Index first, Eigen::I
 }
 
 /// Chan, Golub & LeVeque (1979): the moments of two slices combined, about a's shift.
-inline Moments combine(Moments a, const Moments& b) {
-    if (b.count == 0) return a;
-    if (a.count == 0) return b;
-    const double offset = b.shift - a.shift;  // b's values about a's shift: d + offset
-    const double nb = static_cast<double>(b.count);
-    a.squares += b.squares + 2 * offset * b.sum + nb * offset * offset;
-    a.sum += b.sum + nb * offset;
-    a.count += b.count;
-    a.low = std::min(a.low, b.low);
-    a.high = std::max(a.high, b.high);
-    return a;
-}
+Moments combine(Moments a, const Moments& b);
 
 }  // namespace detail::resolution
 
@@ -243,5 +216,8 @@ Resolution detect_resolution(const Eigen::DenseBase<Derived>& x) {
     if (q >= dr::significant_fraction * sd && q > 4 * jitter) r.quantum = q;
     return r;
 }
+
+// The same statistics of a std::vector, a pointer and a length, a std::span (series_view.hpp).
+ALLAN_SERIES_INPUTS(detect_resolution)
 
 }  // namespace allan

@@ -23,7 +23,6 @@
 #include <cstddef>
 #include <string>
 #include <type_traits>
-#include <utility>
 #include <variant>
 #include <vector>
 
@@ -198,11 +197,7 @@ inline const char* bound_text(ParameterBound bound) {
 }
 
 /// A unit of ParameterInfo with the data unit's name put in for `u`: ("u/sqrt(Hz)", "m") → "m/sqrt(Hz)".
-inline std::string unit_text(const char* unit, const std::string& data_unit) {
-    const std::string s = unit;
-    if (!s.empty() && s[0] == 'u' && (s.size() == 1 || s[1] == '/' || s[1] == '*')) return data_unit + s.substr(1);
-    return s;
-}
+std::string unit_text(const char* unit, const std::string& data_unit);
 
 // ---------------------------------------------------------------------------------------------------------
 // Runtime views.
@@ -237,12 +232,8 @@ std::vector<ConstParameterRef> parameters(const T& term) {
     return out;
 }
 /// The same for the variant. The pointers point into `term`: no view of a temporary.
-inline std::vector<ParameterRef> parameters(Term& term) {
-    return std::visit([](auto& t) { return parameters(t); }, term);
-}
-inline std::vector<ConstParameterRef> parameters(const Term& term) {
-    return std::visit([](const auto& t) { return parameters(t); }, term);
-}
+std::vector<ParameterRef> parameters(Term& term);
+std::vector<ConstParameterRef> parameters(const Term& term);
 template <class T>
 void parameters(const T&&) = delete;
 
@@ -298,7 +289,7 @@ inline const TermInfo& term_info(std::size_t index) { return detail::term_traits
 inline const TermInfo& term_info(const Term& term) { return term_info(term.index()); }
 
 /// The term of type `index` with its parameters set from `values`, in positional order (not checked).
-inline Term make_term(std::size_t index, const double* values) { return detail::term_traits::term_makers.at(index)(values); }
+Term make_term(std::size_t index, const double* values);
 
 }  // namespace allan
 

@@ -40,13 +40,12 @@
 #include <allan/detail/theo1_tables.hpp>
 #include <allan/detail/theo_curve.hpp>
 #include <allan/error.hpp>
+#include <allan/series_view.hpp>
 #include <allan/tau_grid.hpp>
 
 #include <Eigen/Core>
 
-#include <cmath>
 #include <cstdint>
-#include <string>
 
 namespace allan {
 
@@ -102,11 +101,7 @@ BasicCurve<typename Derived::Scalar> theoh(const Eigen::DenseBase<Derived>& data
 /// (a, b, c) = (0.09, 0.74, 0.40) white PM, (0.14, 0.82, 0.30) flicker PM, (1, 0, 0) white FM,
 /// (1.87, −1.05, 0.79) flicker FM, (2.70, −1.53, 0.85) random-walk FM (Howe 2006; NIST SP 1065 §5.2.15).
 /// Dimensionless; throws invalid_argument for α outside −2 … 2 or m < 2.
-inline double theo1_bias(int alpha, std::int64_t m) {
-    if (alpha < -2 || alpha > 2) detail::throw_invalid_argument("theo1_bias: alpha must lie in -2 ... 2, got " + std::to_string(alpha));
-    if (m < 2) detail::throw_invalid_argument("theo1_bias: m must be >= 2, got " + std::to_string(m));
-    return detail::theo1_bias_ratio(alpha, m);
-}
+double theo1_bias(int alpha, std::int64_t m);
 
 /// Equivalent degrees of freedom of Thêo1 at even m from N_x phase points under noise type α (Howe 2006,
 /// as NIST SP 1065 §5.3 gives it, with r = 0.75·m):
@@ -115,21 +110,16 @@ inline double theo1_bias(int alpha, std::int64_t m) {
 /// random-walk FM (4.4N − 2)/(2.9r) · ((4.4N − 1)² − 8.6r(4.4N − 1) + 11.4r²)/(4.4N − 3)².
 /// The value of the fit, which for random-walk FM is <= 0 beyond r ≈ 0.63·N (the curves then use 1).
 /// Throws invalid_argument for α outside −2 … 2, m < 2 or m > N_x − 1.
-inline double edf_theo1(int alpha, std::int64_t m, std::int64_t n_phase) {
-    if (alpha < -2 || alpha > 2) detail::throw_invalid_argument("edf_theo1: alpha must lie in -2 ... 2, got " + std::to_string(alpha));
-    if (m < 2 || m > n_phase - 1)
-        detail::throw_invalid_argument("edf_theo1: m must lie in 2 ... N_x - 1 = " + std::to_string(n_phase - 1) + ", got " +
-                                       std::to_string(m));
-    return detail::theo1_edf_fit(alpha, m, n_phase);
-}
+double edf_theo1(int alpha, std::int64_t m, std::int64_t n_phase);
 
 /// The run-wide noise type Stable32 reads off a ThêoBR ratio k = AVAR/Thêo1 (theo_br: 1/bias): the nearest
 /// of the nominal Thêo1 biases 0.4, 0.6, 1, 1.71, 2.24 of white PM … random-walk FM (Howe & Peppler 2003),
 /// boundaries at their geometric means. Returns α in 2 … −2.
-inline int theo_br_alpha(double ratio) {
-    if (!(ratio > 0) || !std::isfinite(ratio))
-        detail::throw_invalid_argument("theo_br_alpha: the ratio must be finite and > 0, got " + std::to_string(ratio));
-    return detail::theo_br_alpha(ratio);
-}
+int theo_br_alpha(double ratio);
+
+// The same statistics of a std::vector, a pointer and a length, a std::span (series_view.hpp).
+ALLAN_SERIES_INPUTS(theo1)
+ALLAN_SERIES_INPUTS(theo_br)
+ALLAN_SERIES_INPUTS(theoh)
 
 }  // namespace allan

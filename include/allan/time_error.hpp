@@ -22,6 +22,7 @@
 #include <allan/detail/time_error_sums.hpp>
 #include <allan/error.hpp>
 #include <allan/scalar_traits.hpp>
+#include <allan/series_view.hpp>
 #include <allan/tau_grid.hpp>
 
 #include <Eigen/Core>
@@ -97,5 +98,9 @@ BasicCurve<typename Derived::Scalar> tie_rms(const Eigen::DenseBase<Derived>& da
                                              DataKind kind = DataKind::rate, const GapOptions& gaps = GapOptions::strict()) {
     return detail::time_error_curve<typename Derived::Scalar>(Statistic::tierms, data, tau0, grid, kind, gaps);
 }
+
+// The same statistics of a std::vector, a pointer and a length, a std::span (series_view.hpp).
+ALLAN_SERIES_INPUTS(mtie)
+ALLAN_SERIES_INPUTS(tie_rms)
 
 }  // namespace allan

@@ -15,6 +15,7 @@
 
 #include <allan/curve.hpp>
 #include <allan/detail/curve_builder.hpp>
+#include <allan/series_view.hpp>
 #include <allan/tau_grid.hpp>
 
 #include <Eigen/Core>
@@ -74,5 +75,11 @@ BasicCurve<typename Derived::Scalar> hadamard_total_var(const Eigen::DenseBase<D
                                                         BiasCorrection bias = BiasCorrection::stable32) {
     return detail::statistic_curve<typename Derived::Scalar>(Statistic::htotdev, data, tau0, grid, kind, intervals, gaps, bias);
 }
+
+// The same statistics of a std::vector, a pointer and a length, a std::span (series_view.hpp).
+ALLAN_SERIES_INPUTS(total_var)
+ALLAN_SERIES_INPUTS(modified_total_var)
+ALLAN_SERIES_INPUTS(time_total_var)
+ALLAN_SERIES_INPUTS(hadamard_total_var)
 
 }  // namespace allan

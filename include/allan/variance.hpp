@@ -12,6 +12,7 @@
 
 #include <allan/curve.hpp>
 #include <allan/detail/curve_builder.hpp>
+#include <allan/series_view.hpp>
 #include <allan/tau_grid.hpp>
 
 #include <Eigen/Core>
@@ -58,5 +59,11 @@ BasicCurve<typename Derived::Scalar> time_var(const Eigen::DenseBase<Derived>& d
                                               const GapOptions& gaps = GapOptions::strict()) {
     return detail::statistic_curve<typename Derived::Scalar>(Statistic::tdev, data, tau0, grid, kind, intervals, gaps);
 }
+
+// The same statistics of a std::vector, a pointer and a length, a std::span (series_view.hpp).
+ALLAN_SERIES_INPUTS(avar)
+ALLAN_SERIES_INPUTS(overlapping_avar)
+ALLAN_SERIES_INPUTS(modified_avar)
+ALLAN_SERIES_INPUTS(time_var)
 
 }  // namespace allan

@@ -4,6 +4,7 @@
 // predictive check (`--check K`) → the PSD view; a table or JSON, and optionally the Allan and PSD plots as SVG.
 
 #include "commands.hpp"
+#include "fit_options.hpp"
 #include "gap_options.hpp"
 #include "json_output.hpp"
 #include "output_file.hpp"
@@ -136,14 +137,7 @@ AxisAnalysis analyse_axis(const std::string& name, const Eigen::VectorXd& errors
         a.curve = statistic_curve(stat, errors, tau0, grid, DataKind::rate, IntervalOptions::at(o.ci), gaps);
         a.fit_curve = curve_for_fit(a.curve);
     });
-    FitOptions options;
-    options.tau0 = tau0;
-    options.bootstrap = bootstrap_for(stat, o.bootstrap);
-    options.seed = o.seed;
-    options.quantum = a.resolution.quantum;
-    options.on_bootstrap_replica = [&](int done, int all) {
-        progress.update(name + ": bootstrap " + std::to_string(done) + "/" + std::to_string(all));
-    };
+    const FitOptions options = command_fit_options(name, stat, tau0, a.resolution.quantum, o.bootstrap, o.seed, progress);
     progress.update(name + (start ? ": fitting" : ": choosing and fitting the model"));
     a.fit_error = a.curve_error.empty() ? failure_of([&] {
                                             require_fittable_series(errors);  // a constant axis says so

@@ -30,8 +30,8 @@ namespace {
 
 struct DevOptions {
     std::string input;
-    int column = 1;
-    std::vector<int> columns;
+    std::string column = "1";          // --column: a number or a header name
+    std::vector<std::string> columns;  // --columns: numbers or names (parse_column_choice)
     std::string kind = "rate";
     double tau0 = 1.0;
     std::string stat = "oadev";
@@ -174,12 +174,15 @@ void print_json(const DevOptions& o, const std::vector<std::string>& names, cons
 void run_stream(const DevOptions& o) {
     if (parse_statistic(o.stat) != Statistic::oadev) throw invalid_argument("--stream computes oadev only, got --stat " + o.stat);
     if (o.columns.size() > 1) throw invalid_argument("--stream reads one column (--column K)");
+    if (o.text_format.skip_rows > 0) throw invalid_argument("--stream reads the whole input: no --skip-rows");
     if (o.window.given()) throw invalid_argument("--stream reads the whole input: no --skip or --duration");
     if (o.alpha.size() > 1) throw invalid_argument("--stream takes one --alpha for every tau");
     if (o.gaps.fill != "none") throw invalid_argument("--stream keeps the strict gap rule: no --fill");
     const DataKind kind = o.kind == "phase" ? DataKind::phase : DataKind::rate;
     const IntervalOptions intervals = o.alpha.empty() ? IntervalOptions::at(o.ci) : IntervalOptions::with_alpha(o.alpha[0], o.ci);
-    const int column = o.columns.empty() ? o.column : o.columns[0];
+    const ColumnChoice choice = parse_column_choice({o.columns.empty() ? o.column : o.columns[0]}, o.columns.empty() ? "--column" : "--columns");
+    if (!choice.names.empty()) throw invalid_argument("--stream reads a column by its number (--column K), not by name");
+    const int column = choice.numbers[0];
     const std::string name = std::to_string(column);
     std::vector<Curve> curves;
     try {
@@ -205,7 +208,7 @@ void run(const DevOptions& given) {
         throw invalid_argument("--ci must lie strictly between 0 and 1, got " + std::to_string(given.ci));
     check_taus(given.taus);
     if (given.stream) return run_stream(given);
-    LoadedSeries loaded = load_series({given.input, given.columns.empty() ? std::vector<int>{given.column} : given.columns, given.tau0,
+    LoadedSeries loaded = load_series({given.input, given.columns.empty() ? std::vector<std::string>{given.column} : given.columns, given.tau0,
                                        given.tau0_given, given.columns_given, given.kind_given, given.window, given.text_format,
                                        /*in_place=*/true},
                                       given.format);
@@ -257,10 +260,9 @@ void add_dev_command(CLI::App& app) {
     auto o = std::make_shared<DevOptions>();
     CLI::App* dev = app.add_subcommand("dev", "Allan-family deviation of text series");
     dev->add_option("--input", o->input, "text series (one value per line or columns; .gz accepted)")->required();
-    auto* column = dev->add_option("--column", o->column, "column to read, counting from 1 (default 1)")->check(CLI::PositiveNumber);
-    dev->add_option("--columns", o->columns, "several columns, counting from 1, comma-separated")
+    auto* column = dev->add_option("--column", o->column, "column to read: its number, counting from 1 (default 1), or its header name");
+    dev->add_option("--columns", o->columns, "several columns, comma-separated: numbers counting from 1 (2,3) or header names (gx,gy)")
         ->delimiter(',')
-        ->check(CLI::PositiveNumber)
         ->excludes(column);
     dev->add_option("--kind", o->kind,
                     "rate (default: samples averaged over clusters - fractional frequency for clocks, position error for "

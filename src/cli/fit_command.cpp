@@ -3,6 +3,7 @@
 // for several series of one structure their repeatability (Niu et al. 2013, Tables 4–5).
 
 #include "commands.hpp"
+#include "fit_options.hpp"
 #include "gap_options.hpp"
 #include "json_output.hpp"
 #include "progress.hpp"
@@ -36,7 +37,7 @@ namespace {
 
 struct FitCommandOptions {
     std::vector<std::string> inputs;
-    std::vector<int> columns;
+    std::vector<std::string> columns;  // numbers or header names (parse_column_choice)
     std::string kind = "rate";
     double tau0 = 1.0;
     std::string model = "auto";
@@ -131,14 +132,8 @@ void run_fit(const FitCommandOptions& o) {
                          detect_resolution(s.values),
                          loaded.window};
                 f.fit_curve = curve_for_fit(f.curve);
-                FitOptions options;
-                options.quantum = f.resolution.quantum;
-                options.tau0 = kind == DataKind::rate ? loaded.tau0 : 0.0;
-                options.bootstrap = bootstrap_for(stat, o.bootstrap);
-                options.seed = o.seed;
-                options.on_bootstrap_replica = [&](int done, int all) {
-                    progress.update(name + ": bootstrap " + std::to_string(done) + "/" + std::to_string(all));
-                };
+                const FitOptions options = command_fit_options(name, stat, kind == DataKind::rate ? loaded.tau0 : 0.0,
+                                                               f.resolution.quantum, o.bootstrap, o.seed, progress);
                 progress.update(name + ": fitting");
                 f.fit = automatic ? fit_auto(f.fit_curve, options) : fit(f.fit_curve, start, options);
                 if (options.bootstrap != o.bootstrap) f.fit.notes.push_back(no_bootstrap_note(stat));
@@ -200,7 +195,7 @@ void add_fit_command(CLI::App& app) {
     auto o = std::make_shared<FitCommandOptions>();
     CLI::App* cmd = app.add_subcommand("fit", "noise model of each series: terms, coefficients and their sd");
     cmd->add_option("--input", o->inputs, "text series or GNSS solution file; give several for repeatability")->required();
-    cmd->add_option("--columns", o->columns, "columns of a text series, counting from 1 (default 1)")->delimiter(',')->check(CLI::PositiveNumber);
+    cmd->add_option("--columns", o->columns, "columns of a text series: numbers counting from 1 (default 1) or header names")->delimiter(',');
     cmd->add_option("--kind", o->kind, "rate or phase")->check(CLI::IsMember({"rate", "phase"}));
     cmd->add_option("--tau0", o->tau0, "sample interval in seconds (default 1; a solution file gives its own)");
     cmd->add_option("--model", o->model, "auto, or a SPEC whose values are starting guesses");

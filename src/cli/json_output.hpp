@@ -1,7 +1,8 @@
 #pragma once
 // The JSON pieces several commands print alike (docs/design.md §4): an Allan curve's points as `allan dev` writes
-// them, a fit as `allan fit` writes it (with its verdict and predictive check, and the tables' one-line
-// summaries of those two), a PSD's points as `allan psd` writes them.
+// them, a fit as `allan fit` writes it (with its verdict and predictive check), a PSD's points as `allan psd`
+// writes them — made by allan_io (io/json_pieces.hpp, behind allan::io::to_json) — and the tables' one-line
+// summaries of a verdict and of a predictive check.
 
 #include <allan/curve.hpp>
 #include <allan/fit.hpp>
@@ -9,31 +10,19 @@
 #include <allan/models.hpp>
 #include <allan/psd.hpp>
 
+#include "io/json_pieces.hpp"
+
 #include <nlohmann/json.hpp>
 
-#include <optional>
 #include <string>
 
 namespace allan::cli {
 
-/// `allan dev`'s points: m, tau, dev, avar, n, alpha, alpha_method, edf, ci_lo, ci_hi, eq2_error, and bias when it
-/// is not 1; what a point lacks (an interval, an EDF, a noise type) is null.
-nlohmann::json curve_points_json(const Curve& curve);
-
-/// `allan fit`'s series object: name, model (SPEC), terms [{type, params, sd, identifiable, note}], cost,
-/// points_used, uncertainty, points [{m, tau, dev, edf, model_dev, ratio, inside95}], verdict (verdict_json),
-/// and check (check_json) when a predictive check is given. An sd that is not finite (unknown) is null;
-/// identifiable and note map each parameter name to its flag and to why it is flagged ("" when not).
-nlohmann::json fit_json(const std::string& name, const Curve& curve, const FitResult& fit,
-                        const PredictiveCheck* check = nullptr);
-
-/// A fit's verdict: chi2, dof, chi2_per_dof, worst_ratio, worst_tau, outside, acceptable, warning
-/// (NaN figures, e.g. chi2_per_dof without degrees of freedom, are null).
-nlohmann::json verdict_json(const FitVerdict& verdict);
-
-/// A predictive check: replicas, seed, outside, gaps (of the data; the simulated series have none),
-/// points [{m, tau, lo, hi, inside}].
-nlohmann::json check_json(const Curve& curve, const PredictiveCheck& check);
+using io::json::check_json;
+using io::json::curve_points_json;
+using io::json::fit_json;
+using io::json::psd_points_json;
+using io::json::verdict_json;
 
 /// The tables' line on a verdict: "verdict: chi2/dof 1.12, worst model/data 1.31 at tau = 512 s, 2 of 40
 /// points outside the 95 % interval".
@@ -46,8 +35,5 @@ std::string check_text(const Curve& curve, const PredictiveCheck& check);
 /// Throws invalid_argument unless `--check K` is 0 (off) or a usable number of replicas (fit and analyze
 /// refuse it before fitting).
 void require_check_option(int replicas);
-
-/// `allan psd`'s points: f, psd, n, ci_lo, ci_hi, and model_psd when a model is given.
-nlohmann::json psd_points_json(const Psd& psd, const std::optional<Model>& model, double tau0);
 
 }  // namespace allan::cli

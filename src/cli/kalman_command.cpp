@@ -94,7 +94,7 @@ void print_table(const std::string& spec, const StateSpaceModel& s) {
     for (std::size_t i = 0; i < s.states.size(); ++i) {
         const StateDescription& d = s.states[i];
         std::string params;
-        for (const StateParameter& p : d.params) params += (params.empty() ? "" : " ") + p.name + "=" + detail::model_spec::format_double(p.value);
+        for (const StateParameter& p : d.params) params += (params.empty() ? "" : " ") + p.name + "=" + format_shortest(p.value);
         std::printf("  %5zu  %-6s %-11s %-8s %s\n", i, d.type.c_str(), d.role.empty() ? "-" : d.role.c_str(), d.source.c_str(), params.c_str());
     }
     print_matrix("Phi", s.Phi);

@@ -112,8 +112,8 @@ void check_count(const Model& model, std::int64_t count) {
     const double memory = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGESIZE));
     const double needed = simulation_bytes(model, count);
     if (needed > std::min(memory, static_cast<double>(max_simulation_count) * 8.0))
-        throw invalid_argument("--n " + std::to_string(count) + ": the series would need about " + detail::models::number(needed / 1e9) +
-                               " GB, more than this machine's " + detail::models::number(std::floor(memory / 1e9)) + " GB of memory");
+        throw invalid_argument("--n " + std::to_string(count) + ": the series would need about " + format_number(needed / 1e9) +
+                               " GB, more than this machine's " + format_number(std::floor(memory / 1e9)) + " GB of memory");
 }
 
 // Values [first, last) of y as text, one per line with 17 significant digits (docs/design.md §4; every

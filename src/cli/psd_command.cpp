@@ -24,7 +24,7 @@ namespace {
 
 struct PsdCommandOptions {
     std::string input;
-    std::vector<int> columns;
+    std::vector<std::string> columns;  // numbers or header names (parse_column_choice)
     double tau0 = 1.0;
     int bins_per_decade = 10;
     std::int64_t segment = 0;
@@ -87,7 +87,7 @@ void add_psd_command(CLI::App& app) {
     auto o = std::make_shared<PsdCommandOptions>();
     CLI::App* cmd = app.add_subcommand("psd", "Welch power spectral density with frequency averaging");
     cmd->add_option("--input", o->input, "text series (rate data) or GNSS solution file")->required();
-    cmd->add_option("--columns", o->columns, "columns of a text series, counting from 1 (default 1)")->delimiter(',')->check(CLI::PositiveNumber);
+    cmd->add_option("--columns", o->columns, "columns of a text series: numbers counting from 1 (default 1) or header names")->delimiter(',');
     cmd->add_option("--tau0", o->tau0, "sample interval in seconds (default 1; a solution file gives its own)");
     cmd->add_option("--bins-per-decade", o->bins_per_decade, "frequency-averaging bins per decade (default 10)");
     cmd->add_option("--segment", o->segment, "segment length in samples (default: largest power of two <= N/4)");

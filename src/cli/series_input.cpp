@@ -7,9 +7,11 @@
 #include <allan/io/text_series.hpp>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -147,6 +149,30 @@ std::string resolution_text(const std::string& name, const Resolution& r, const 
 
 nlohmann::json resolution_json(const Resolution& r) { return r.detected() ? nlohmann::json(r.quantum) : nlohmann::json(nullptr); }
 
+ColumnChoice parse_column_choice(const std::vector<std::string>& given, const std::string& option) {
+    ColumnChoice choice;
+    for (const std::string& item : given) {
+        const std::size_t first = item.find_first_not_of(" \t");
+        const std::string text = first == std::string::npos ? "" : item.substr(first, item.find_last_not_of(" \t") - first + 1);
+        if (text.empty()) throw invalid_argument(option + ": an empty column");
+        long long number = 0;
+        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), number);
+        const bool numeric = ec == std::errc() && end == text.data() + text.size();
+        if (numeric) {
+            if (number < 1 || number > std::numeric_limits<int>::max())
+                throw invalid_argument(option + " " + text + ": columns count from 1");
+            choice.numbers.push_back(static_cast<int>(number));
+        } else {
+            choice.names.push_back(text);
+        }
+        if (!choice.numbers.empty() && !choice.names.empty())
+            throw invalid_argument(option + ": give column numbers or header names, not both (" +
+                                   std::to_string(choice.numbers.front()) + " and '" + choice.names.front() + "')");
+    }
+    if (choice.numbers.empty() && choice.names.empty()) choice.numbers = {1};
+    return choice;
+}
+
 void add_series_format_option(CLI::App& cmd, std::string& format) {
     cmd.add_option("--format", format,
                    "how the input series is written: text, f64 or f32 (raw little-endian values) or npy (NumPy .npy, "
@@ -157,15 +183,26 @@ void add_series_format_option(CLI::App& cmd, std::string& format) {
 LoadedSeries load_series(const SeriesRequest& r, const std::string& format_name) {
     LoadedSeries out;
     const io::TimeWindow window = r.window.window();  // a bad window fails before the file is read
-    const std::vector<int> columns = r.columns.empty() ? std::vector<int>{1} : r.columns;
+    const ColumnChoice choice = parse_column_choice(r.columns, "--column/--columns");
+    const std::vector<int>& columns = choice.numbers;
+    const bool by_name = !choice.names.empty();
     const io::SeriesFormat format = format_name.empty() ? io::format_from_extension(r.input) : io::parse_series_format(format_name);
+    // A named column is labelled by its name, a numbered one by its number.
     const auto take = [&](std::vector<Eigen::VectorXd>& values) {
         out.tau0 = r.tau0;
-        for (std::size_t j = 0; j < columns.size(); ++j) out.series.push_back({std::to_string(columns[j]), std::move(values[j])});
+        for (std::size_t j = 0; j < values.size(); ++j)
+            out.series.push_back({by_name ? choice.names[j] : std::to_string(columns[j]), std::move(values[j])});
         if (r.window.given()) out.window = window_text_series(r, out.series);
     };
+    const auto read_text = [&]() { return by_name ? io::read_text_series(r.input, choice.names, r.text_format) : io::read_text_series(r.input, columns, r.text_format); };
+    const auto parse_text = [&](const std::string& text) {
+        return by_name ? io::parse_text_series(text, r.input, choice.names, r.text_format) : io::parse_text_series(text, r.input, columns, r.text_format);
+    };
     if (format != io::SeriesFormat::text) {
-        if (r.text_format.decimal_comma) throw invalid_argument("--decimal-comma is for a text series, not a ." + std::string(io::to_string(format)) + " file");
+        const std::string what = "a ." + std::string(io::to_string(format)) + " file";
+        if (r.text_format.decimal_comma) throw invalid_argument("--decimal-comma is for a text series, not " + what);
+        if (r.text_format.skip_rows > 0) throw invalid_argument("--skip-rows is for a text series, not " + what);
+        if (by_name) throw invalid_argument(r.input + ": " + what + " has no column names: select its columns by number (--columns 1,2)");
         if (r.in_place && !r.window.given()) {
             if (std::optional<std::vector<io::MappedColumn>> mapped = io::map_binary_columns(r.input, format, columns)) {
                 out.tau0 = r.tau0;
@@ -183,7 +220,7 @@ LoadedSeries load_series(const SeriesRequest& r, const std::string& format_name)
     if (r.input != "-") {
         std::optional<io::TextSeries> data;
         try {
-            data = io::read_text_series(r.input, columns, r.text_format);
+            data = read_text();
         } catch (const parse_error&) {
         }
         if (data && !data->maybe_solution) {
@@ -195,6 +232,8 @@ LoadedSeries load_series(const SeriesRequest& r, const std::string& format_name)
     if (const std::optional<io::SolutionFile> file = io::parse_solution_if_recognised(text, r.input)) {
         if (r.columns_given || r.kind_given)
             throw invalid_argument(r.input + " is a solution file: its series are E, N, U (no --column, --columns or --kind)");
+        if (r.text_format.skip_rows > 0)
+            throw invalid_argument(r.input + " is a solution file: --skip-rows is for a text series (--skip S leaves out its first seconds)");
         const io::SolutionFile kept = io::apply_window(*file, window);
         const io::ErrorSeries s = io::gnss_errors(kept, io::ReferenceChoice::mean());
         if (r.tau0_given && std::abs(r.tau0 - s.grid.tau0) > 1e-9 * s.grid.tau0)
@@ -207,7 +246,7 @@ LoadedSeries load_series(const SeriesRequest& r, const std::string& format_name)
         out.notes = convergence_notes(out.series, out.tau0, window.skip);
         return out;
     }
-    io::TextSeries data = io::parse_text_series(text, r.input, columns, r.text_format);
+    io::TextSeries data = parse_text(text);
     take(data.values);
     return out;
 }

@@ -57,7 +57,7 @@ WindowReport solution_window(const io::TimeWindow& window, const io::SolutionFil
                              const io::ErrorSeries& errors);
 
 struct NamedSeries {
-    std::string name;  ///< the column number, or "E", "N", "U"
+    std::string name;  ///< the column number, the column's name when asked for by name, or "E", "N", "U"
     Eigen::VectorXd values;  ///< empty when `mapped` holds the samples
     std::optional<io::MappedColumn> mapped = std::nullopt;  ///< a binary column read in place (SeriesRequest::in_place)
 
@@ -83,13 +83,23 @@ std::string resolution_text(const std::string& name, const Resolution& resolutio
 /// The JSON value: the step, or null when the series is not quantised.
 nlohmann::json resolution_json(const Resolution& resolution);
 
+/// --column/--columns: 1-based numbers, or names of a text series' header; never both.
+struct ColumnChoice {
+    std::vector<int> numbers;
+    std::vector<std::string> names;
+};
+
+/// The column list as given (each item trimmed): all numbers (each >= 1) or all names. Empty: column 1.
+/// Throws invalid_argument naming `option` for a mix, a number below 1, or an empty item.
+ColumnChoice parse_column_choice(const std::vector<std::string>& given, const std::string& option = "--columns");
+
 struct SeriesRequest {
     std::string input;
-    std::vector<int> columns;  ///< 1-based; empty means column 1
+    std::vector<std::string> columns;  ///< as given: 1-based numbers or header names (parse_column_choice); empty: column 1
     double tau0 = 1.0;
     bool tau0_given = false, columns_given = false, kind_given = false;
     WindowOptions window;
-    io::TextFormat text_format;  ///< how a text series writes its numbers (--decimal-comma)
+    io::TextFormat text_format;  ///< how a text series writes its numbers (--decimal-comma), rows to skip (--skip-rows)
     /// A binary file's float64 columns may be read in place (NamedSeries::mapped) rather than copied, when
     /// no window is asked for; for a command that only reads the samples.
     bool in_place = false;
@@ -111,7 +121,7 @@ struct LoadedSeries {
 /// and before the mean reference; a text series' sample k lies at k·tau0. A .f64, .f32 or .npy file (or
 /// `format` (--format: text, f64, f32 or npy; empty: from the extension) is read as binary
 /// (binary_series.hpp); a text file is read in blocks (text_series.hpp), its whole text only when it may be
-/// a solution file.
+/// a solution file. Column names and --skip-rows are for text series: refused for binary and solution files.
 LoadedSeries load_series(const SeriesRequest& request, const std::string& format = "");
 
 }  // namespace allan::cli

@@ -167,12 +167,90 @@ bool solution_like(std::string_view line) {
     return line.find_first_of("$(\xB5") != std::string_view::npos || line.find("Reference position") != std::string_view::npos;
 }
 
+// --- the header (text_series.hpp's file comment): fields, numbers, names -------------------------------
+
+std::string_view trimmed(std::string_view t) {
+    while (!t.empty() && is_blank(t.front())) t.remove_prefix(1);
+    while (!t.empty() && is_blank(t.back())) t.remove_suffix(1);
+    return t;
+}
+
+// A header's fields: split at `separator` when the text holds one (names may hold blanks: `gx [rad s^-1]`),
+// else at blanks; each trimmed, with its 1-based column in the line.
+std::vector<Field> header_fields(std::string_view text, std::size_t offset, char separator) {
+    std::vector<Field> fields;
+    if (text.find(separator) == std::string_view::npos) {
+        detail::split_blanks(text, 0, fields);
+    } else {
+        for (std::size_t start = 0;;) {
+            const std::size_t end = std::min(text.find(separator, start), text.size());
+            const std::string_view raw = text.substr(start, end - start);
+            const std::string_view t = trimmed(raw);
+            fields.push_back({t, static_cast<std::int64_t>(start + (t.empty() ? 0 : static_cast<std::size_t>(t.data() - raw.data())) + 1)});
+            if (end == text.size()) break;
+            start = end + 1;
+        }
+    }
+    for (Field& f : fields) f.column += static_cast<std::int64_t>(offset);
+    return fields;
+}
+
+// Whether a field is a number for the header rule: it parses as one (nan, inf included) or begins like one.
+bool is_number_like(std::string_view t, bool decimal_comma) {
+    std::size_t i = t.size() > 0 && (t[0] == '+' || t[0] == '-') ? 1 : 0;
+    if (i < t.size() && (detail::is_digit(t[i]) || ((t[i] == '.' || (decimal_comma && t[i] == ',')) && i + 1 < t.size() && detail::is_digit(t[i + 1]))))
+        return true;
+    if (!t.empty() && t.front() == '+') t.remove_prefix(1);
+    double v = 0;
+    const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+    return !t.empty() && end == t.data() + t.size() && (ec == std::errc() || ec == std::errc::result_out_of_range);
+}
+
+// The fields of a data row as the data rule splits it (runs of blanks, or one separator), without its checks.
+std::size_t data_field_count(std::string_view line, char separator) {
+    std::size_t count = 0;
+    for (std::size_t i = 0; i < line.size();) {
+        if (is_blank(line[i]) || line[i] == separator) {
+            ++i;
+            continue;
+        }
+        ++count;
+        while (i < line.size() && !is_blank(line[i]) && line[i] != separator) ++i;
+    }
+    return count;
+}
+
+// A header field without a trailing unit in brackets: `w_RS_S_x [rad s^-1]` → `w_RS_S_x`.
+std::string_view without_unit(std::string_view field) {
+    if (field.empty() || field.back() != ']') return field;
+    const std::size_t open = field.rfind('[');
+    return open == std::string_view::npos ? field : trimmed(field.substr(0, open));
+}
+
+// "'a', 'b', … (N fields)": at most 10 of a header's fields, for a message.
+std::string fields_text(const std::vector<std::string>& fields) {
+    constexpr std::size_t shown = 10;
+    std::string out;
+    for (std::size_t k = 0; k < std::min(fields.size(), shown); ++k) out += (k > 0 ? ", " : "") + quoted(fields[k]);
+    if (fields.size() > shown) out += ", … (" + std::to_string(fields.size()) + " fields)";
+    return out;
+}
+
+// The columns asked for: numbers (1-based), or header names resolved once the header is read.
+struct Selection {
+    std::vector<int> numbers;
+    std::vector<std::string> names;
+    std::size_t size() const { return names.empty() ? numbers.size() : names.size(); }
+};
+
 // What the parse of a series needs to know: the selected fields, the separator, the number format.
 struct Layout {
     std::vector<std::size_t> fields;  // 0-based field index of each selected column, in the order asked
     std::size_t widest = 0;           // fields needed on a row
     char separator = ',';
     bool decimal_comma = false;
+    // A header split at commas says the file's columns are: then `12,15` is two columns, not a decimal comma.
+    bool comma_separated = false;
 };
 
 // The result of one block: its values row by row, its line ends, its first problem.
@@ -208,7 +286,7 @@ void parse_line(std::string_view line, const Layout& layout, std::vector<Field>&
     const std::size_t comment = line.find_first_of("#%");
     if (comment != std::string_view::npos) line = line.substr(0, comment);
     if (std::all_of(line.begin(), line.end(), is_blank)) return;
-    if (Field token{}; !layout.decimal_comma && decimal_comma_token(line, token))
+    if (Field token{}; !layout.decimal_comma && !layout.comma_separated && decimal_comma_token(line, token))
         fail(token.column, quoted(token.text) + ": decimal comma? use --decimal-comma");
     split_fields(line, layout.widest - 1, layout.separator, fields);
     if (fields.size() < layout.widest) {
@@ -317,15 +395,17 @@ private:
     std::int64_t rows_ = 0;
 };
 
-// The parse of one input, fed its text in pieces that end at a line end (the last: at the input's end).
+// The parse of one input, fed its text in pieces that end at a line end (the last: at the input's end). The
+// start of the input (the skipped rows, comments, a header: its prelude) is read line by line up to the first
+// data row; the rest in blocks.
 class SeriesParser {
 public:
-    SeriesParser(const std::string& source, const std::vector<int>& columns, const TextFormat& format, std::int64_t capacity)
-        : source_(source), columns_(columns.size(), capacity), blocks_(kWave) {
-        for (int c : columns) layout_.fields.push_back(static_cast<std::size_t>(c - 1));
-        layout_.widest = *std::max_element(layout_.fields.begin(), layout_.fields.end()) + 1;
+    SeriesParser(const std::string& source, Selection selection, const TextFormat& format, std::int64_t capacity)
+        : source_(source), selection_(std::move(selection)), columns_(selection_.size(), capacity), blocks_(kWave),
+          skip_left_(format.skip_rows) {
         layout_.separator = format.decimal_comma ? ';' : ',';
         layout_.decimal_comma = format.decimal_comma;
+        if (selection_.names.empty()) set_fields(selection_.numbers);
     }
 
     /// The input's first bytes (at least its first 64 KiB, or all of it): the binary check, the BOM.
@@ -334,9 +414,14 @@ public:
         return head.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;  // a UTF-8 byte-order mark
     }
 
-    /// Parses `text`, cut into blocks parsed kWave at a time on the library's threads.
+    /// Parses `text`: its prelude line by line, the rest cut into blocks parsed kWave at a time on the
+    /// library's threads.
     void feed(std::string_view text, bool final) {
         std::size_t at = 0;
+        if (!data_started_) {
+            at = prelude(text);
+            if (!data_started_) return;
+        }
         while (at < text.size()) {
             std::size_t ends[kWave];
             std::size_t count = 0, from = at;
@@ -354,13 +439,20 @@ public:
     }
 
     /// Throws the input's first problem (a NUL byte before all, then the binary head, then the first bad
-    /// row), or returns the series.
-    TextSeries finish(const std::vector<int>& columns) {
+    /// row or the header's), or returns the series.
+    TextSeries finish() {
+        if (!pending_head_ && !data_started_) resolve_names();  // a header and no data rows
         if (!pending_head_ && error_line_ > 0) throw parse_error(source_, error_line_, error_.column, error_.what);
         if (pending_head_) throw parse_error(source_, 0, 0, *pending_head_);
+        if (columns_.rows() == 0 && !header_.empty() && !header_from_comment_)
+            throw parse_error(source_, header_line_, header_column_,
+                              selection_.names.empty() ? "not a number: " + quoted(header_.front()) + " (read as a header line: no data rows follow)"
+                                                       : "a header line, and no data rows follow");
         if (columns_.rows() == 0) throw parse_error(source_, 0, 0, "no data rows");
         TextSeries out;
-        out.columns = columns;
+        for (std::size_t f : layout_.fields) out.columns.push_back(static_cast<int>(f + 1));
+        if (!header_.empty())
+            for (std::size_t f : layout_.fields) out.names.push_back(f < header_.size() ? header_[f] : std::string());
         out.rows = columns_.rows();
         out.values = columns_.take();
         out.maybe_solution = solution_like_;
@@ -368,6 +460,119 @@ public:
     }
 
 private:
+    void set_fields(const std::vector<int>& numbers) {
+        layout_.fields.clear();
+        for (int c : numbers) layout_.fields.push_back(static_cast<std::size_t>(c - 1));
+        layout_.widest = *std::max_element(layout_.fields.begin(), layout_.fields.end()) + 1;
+    }
+
+    // Reads the prelude's lines of `text`: returns where the first data row starts (data_started_), or
+    // text.size() when the prelude goes on in the next piece.
+    std::size_t prelude(std::string_view text) {
+        if (pending_head_) {  // binary: nothing to read, the error is known
+            data_started_ = true;
+            return 0;
+        }
+        std::size_t pos = 0;
+        while (pos < text.size()) {
+            std::size_t eol = pos;
+            while (eol < text.size() && text[eol] != '\n' && text[eol] != '\r') ++eol;
+            std::size_t next = eol + (eol < text.size());
+            if (eol < text.size() && text[eol] == '\r' && next < text.size() && text[next] == '\n') ++next;
+            const std::string_view line = text.substr(pos, eol - pos);
+            if (!prelude_line(line, lines_ + 1)) {
+                data_started_ = true;
+                resolve_names();
+                return pos;
+            }
+            lines_ += eol < text.size();
+            pos = next;
+        }
+        return text.size();
+    }
+
+    // One line of the prelude: false when it is the first data row (or holds a NUL byte, which the block
+    // parse reports).
+    bool prelude_line(std::string_view line, std::int64_t line_no) {
+        if (std::memchr(line.data(), '\0', line.size()) != nullptr) return false;
+        solution_like_ = solution_like_ || solution_like(line);
+        if (skip_left_ > 0) {
+            --skip_left_;
+            return true;
+        }
+        const std::size_t comment = line.find_first_of("#%");
+        const std::string_view content = line.substr(0, comment == std::string_view::npos ? line.size() : comment);
+        if (std::all_of(content.begin(), content.end(), is_blank)) {
+            if (comment != std::string_view::npos) {  // a comment line: the last one may be the header
+                comment_.assign(line.substr(comment + 1));
+                comment_line_ = line_no;
+                comment_column_ = static_cast<std::int64_t>(comment + 2);
+            }
+            return true;
+        }
+        if (!content_seen_) {
+            content_seen_ = true;
+            const std::vector<Field> fields = header_fields(content, 0, layout_.separator);
+            if (std::none_of(fields.begin(), fields.end(), [&](const Field& f) { return is_number_like(f.text, layout_.decimal_comma); })) {
+                take_header(fields, line_no, content);
+                header_column_ = fields.front().column;
+                return true;
+            }
+        }
+        // The first data row: with names and no header line, the last comment line may be the header.
+        if (!selection_.names.empty() && header_.empty() && comment_line_ > 0) {
+            const std::vector<Field> fields = header_fields(comment_, static_cast<std::size_t>(comment_column_ - 1), layout_.separator);
+            if (fields.size() == data_field_count(content, layout_.separator)) {
+                take_header(fields, comment_line_, comment_);
+                header_from_comment_ = true;
+            }
+        }
+        first_data_line_ = line_no;
+        return false;
+    }
+
+    void take_header(const std::vector<Field>& fields, std::int64_t line_no, std::string_view text) {
+        layout_.comma_separated = !layout_.decimal_comma && fields.size() >= 2 && text.find(',') != std::string_view::npos;
+        header_.clear();
+        for (const Field& f : fields) header_.emplace_back(f.text);
+        header_line_ = line_no;
+    }
+
+    // Names → field numbers, once the header is known (at the first data row, or at the end); a problem
+    // becomes the input's first bad row, so that later blocks are only scanned for NUL bytes.
+    void resolve_names() {
+        if (selection_.names.empty() || error_line_ > 0 || !layout_.fields.empty()) return;
+        const auto problem = [&](std::int64_t line, std::string what) {
+            error_line_ = line;
+            error_ = {0, std::move(what)};
+        };
+        if (header_.empty()) {
+            if (first_data_line_ == 0) return;  // no data rows at all: said as such
+            return problem(first_data_line_, "column " + quoted(selection_.names.front()) +
+                                                 " asked for by name, but no header line precedes the first data row (a line of "
+                                                 "names, or a comment line of as many fields as the data just before it; "
+                                                 "lines before the header: --skip-rows)");
+        }
+        std::vector<int> numbers;
+        for (const std::string& name : selection_.names) {
+            std::vector<std::size_t> hits;
+            for (std::size_t f = 0; f < header_.size(); ++f)
+                if (header_[f] == name || without_unit(header_[f]) == name) hits.push_back(f);
+            if (hits.empty())
+                return problem(header_line_, "no column " + quoted(name) + " in the header; its fields: " + fields_text(header_));
+            if (hits.size() > 1)
+                return problem(header_line_, "column name " + quoted(name) + " is ambiguous: fields " + std::to_string(hits[0] + 1) + " (" +
+                                                 quoted(header_[hits[0]]) + ") and " + std::to_string(hits[1] + 1) + " (" +
+                                                 quoted(header_[hits[1]]) + ") both match");
+            for (std::size_t k = 0; k < numbers.size(); ++k)
+                if (numbers[k] == static_cast<int>(hits[0] + 1))
+                    return problem(header_line_, "column names " + quoted(selection_.names[k]) + " and " + quoted(name) +
+                                                     " both select field " + std::to_string(hits[0] + 1) + " (" + quoted(header_[hits[0]]) + ")");
+            numbers.push_back(static_cast<int>(hits[0] + 1));
+        }
+        set_fields(numbers);
+    }
+
     void take(Block& b, bool scanned_only) {
         if (b.nul_line > 0) throw parse_error(source_, 0, 0, nul_message(lines_ + b.nul_line));
         if (!scanned_only && error_line_ == 0) {
@@ -383,6 +588,7 @@ private:
     }
 
     const std::string& source_;
+    Selection selection_;
     Layout layout_;
     Columns columns_;
     std::vector<Block> blocks_;
@@ -391,12 +597,37 @@ private:
     LineError error_{0, {}};
     std::optional<std::string> pending_head_;
     bool solution_like_ = false;
+    // The prelude.
+    std::int64_t skip_left_ = 0;
+    bool data_started_ = false, content_seen_ = false, header_from_comment_ = false;
+    std::string comment_;  // the last comment line's text after its '#' or '%'
+    std::int64_t comment_line_ = 0, comment_column_ = 0;
+    std::vector<std::string> header_;
+    std::int64_t header_line_ = 0, header_column_ = 0, first_data_line_ = 0;
 };
 
 void check_columns(const std::vector<int>& columns) {
     if (columns.empty()) throw invalid_argument("no column selected");
     for (int c : columns)
         if (c < 1) throw invalid_argument("columns count from 1, got " + std::to_string(c));
+}
+
+void check_names(const std::vector<std::string>& names) {
+    if (names.empty()) throw invalid_argument("no column selected");
+    for (std::size_t k = 0; k < names.size(); ++k) {
+        if (trimmed(names[k]).empty()) throw invalid_argument("an empty column name");
+        for (std::size_t j = 0; j < k; ++j)
+            if (names[j] == names[k]) throw invalid_argument("column " + quoted(names[k]) + " is asked for twice");
+    }
+}
+
+void check_selection(const Selection& selection) {
+    if (selection.names.empty()) check_columns(selection.numbers);
+    else check_names(selection.names);
+}
+
+void check_format(const TextFormat& format) {
+    if (format.skip_rows < 0) throw invalid_argument("skip_rows must be >= 0, got " + std::to_string(format.skip_rows));
 }
 
 // An input read in pieces: a plain file by read(2), a gzip'd one or standard input through zlib.
@@ -466,22 +697,26 @@ private:
 
 double largest_series_value() { return std::sqrt(std::numeric_limits<double>::max()); }
 
-TextSeries parse_text_series(const std::string& text, const std::string& source_name, const std::vector<int>& columns,
-                             const TextFormat& format) {
+namespace {
+
+TextSeries parse_selection(const std::string& text, const std::string& source_name, Selection selection, const TextFormat& format) {
     const std::string source = source_name == "-" ? "standard input" : source_name;
-    check_columns(columns);
-    SeriesParser parser(source, columns, format, std::min<std::int64_t>(static_cast<std::int64_t>(text.size() / 2 + 1), std::int64_t{1} << 27));
+    check_selection(selection);
+    check_format(format);
+    SeriesParser parser(source, std::move(selection), format,
+                        std::min<std::int64_t>(static_cast<std::int64_t>(text.size() / 2 + 1), std::int64_t{1} << 27));
     const std::size_t bom = parser.start(text);
     parser.feed(std::string_view(text).substr(bom), true);
-    return parser.finish(columns);
+    return parser.finish();
 }
 
-TextSeries read_text_series(const std::string& path, const std::vector<int>& columns, const TextFormat& format) {
-    Input input(path);
-    check_columns(columns);
+TextSeries read_selection(const std::string& path, Selection selection, const TextFormat& format) {
+    Input input(path);  // a file that cannot be read is named before a bad selection
+    check_selection(selection);
+    check_format(format);
     // A plain file of S bytes holds at most S/2 + 1 rows (a digit and a line end each): reserved, not touched.
     const std::int64_t capacity = input.size() >= 0 ? std::min<std::int64_t>(input.size() / 2 + 1, std::int64_t{1} << 27) : 1 << 16;
-    SeriesParser parser(input.name(), columns, format, capacity);
+    SeriesParser parser(input.name(), std::move(selection), format, capacity);
     std::size_t size = kWave * kBlockBytes;
     std::unique_ptr<char[]> buffer(new char[size]);
     std::size_t held = 0;  // bytes in the buffer: the unparsed end of the last read, then the new ones
@@ -522,7 +757,26 @@ TextSeries read_text_series(const std::string& path, const std::vector<int>& col
         std::memmove(buffer.get(), buffer.get() + cut, held - cut);
         held -= cut;
     }
-    return parser.finish(columns);
+    return parser.finish();
+}
+
+}  // namespace
+
+TextSeries parse_text_series(const std::string& text, const std::string& source, const std::vector<int>& columns, const TextFormat& format) {
+    return parse_selection(text, source, {columns, {}}, format);
+}
+
+TextSeries parse_text_series(const std::string& text, const std::string& source, const std::vector<std::string>& names,
+                             const TextFormat& format) {
+    return parse_selection(text, source, {{}, names}, format);
+}
+
+TextSeries read_text_series(const std::string& path, const std::vector<int>& columns, const TextFormat& format) {
+    return read_selection(path, {columns, {}}, format);
+}
+
+TextSeries read_text_series(const std::string& path, const std::vector<std::string>& names, const TextFormat& format) {
+    return read_selection(path, {{}, names}, format);
 }
 
 }  // namespace allan::io

@@ -30,8 +30,8 @@ void check_tau0(double tau0, const char* where) {
 /// The model curves assume the data's sample interval: a curve or PSD that records another one is an error.
 void check_same_tau0(double recorded, double tau0, const std::string& axis, const char* where) {
     if (recorded > 0 && std::abs(recorded - tau0) > kTau0Tolerance * tau0)
-        fail(where, "axis " + axis + ": its tau0 " + detail::models::number(recorded) + " s differs from tau0 " +
-                        detail::models::number(tau0) + " s");
+        fail(where, "axis " + axis + ": its tau0 " + format_number(recorded) + " s differs from tau0 " +
+                        format_number(tau0) + " s");
 }
 
 std::string with_unit(const std::string& quantity, const std::string& unit) {
@@ -114,7 +114,7 @@ PlotSeries allan_curve(const Model& model, const std::vector<std::int64_t>& m, d
     for (const std::int64_t k : m) {
         const double tau = static_cast<double>(k) * tau0;
         s.x.push_back(tau);
-        s.y.push_back(std::sqrt(detail::fitting::model_avar(model, k, tau, tau0)));
+        s.y.push_back(std::sqrt(avar_discrete(model, k, tau0)));
     }
     return s;
 }

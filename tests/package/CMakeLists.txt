@@ -12,5 +12,6 @@ if(DEFINED ALLAN_EXPECTED_VERSION AND NOT allan_VERSION STREQUAL ALLAN_EXPECTED_
 endif()
 
 add_executable(consumer consumer.cpp)
+set_target_properties(consumer PROPERTIES CXX_STANDARD 20 CXX_STANDARD_REQUIRED ON)  # std::span input
 target_link_libraries(consumer PRIVATE allan::allan allan::io)
 target_compile_definitions(consumer PRIVATE ALLAN_PACKAGE_VERSION="${allan_VERSION}")

@@ -2,8 +2,8 @@
 #   install      cmake --install the build tree into a staging folder, then move it to ALLAN_SCRATCH_DIR/prefix
 #                (so any absolute path baked into the exports breaks the steps below) and look for such paths;
 #   consumer     configure, build and run tests/package against the prefix (allan::allan + allan::io);
-#   header_only  the same for tests/package/header_only with zlib and GeographicLib hidden, and check that
-#                asking for COMPONENTS io then fails;
+#   header_only  the same for tests/package/header_only (allan::allan alone) with zlib, GeographicLib and
+#                Boost hidden, and check that asking for COMPONENTS io then fails;
 #   pkgconfig    compile tests/package/pkgconfig_consumer.cpp with `pkg-config --cflags --libs allan` only.
 # Inputs: ALLAN_PACKAGE_STEP, ALLAN_BINARY_DIR, ALLAN_SOURCE_DIR (tests/package), ALLAN_SCRATCH_DIR,
 # ALLAN_TEST_DATA_DIR, ALLAN_CONFIG, ALLAN_VERSION, ALLAN_EXPECT_COMMAND (bin/allan and its man page are
@@ -75,7 +75,8 @@ elseif(ALLAN_PACKAGE_STEP STREQUAL "consumer")
   step("${build}/consumer" "${phase_dat}")
 
 elseif(ALLAN_PACKAGE_STEP STREQUAL "header_only")
-  set(hidden -DCMAKE_DISABLE_FIND_PACKAGE_ZLIB=ON -DCMAKE_DISABLE_FIND_PACKAGE_GeographicLib=ON)
+  set(hidden -DCMAKE_DISABLE_FIND_PACKAGE_ZLIB=ON -DCMAKE_DISABLE_FIND_PACKAGE_GeographicLib=ON
+             -DCMAKE_DISABLE_FIND_PACKAGE_Boost=ON)  # Boost.Math is inside liballan only
   set(build "${ALLAN_SCRATCH_DIR}/header_only")
   consumer_build("${ALLAN_SOURCE_DIR}/header_only" "${build}" ARGS ${hidden})
   step("${build}/header_only_consumer")

@@ -31,72 +31,31 @@ namespace allan::detail {
 /// The largest m with at least one term: a second difference spans 2m + 1 phase points (TOTDEV keeps
 /// Stable32's limit alike), a third difference 3m + 1, a modified term and an MTOT window 3m, an HTOT
 /// window 3m rate samples (3m + 1 points).
-inline std::int64_t max_cluster_size(Statistic stat, std::int64_t points) {
-    switch (stat) {
-        case Statistic::adev:
-        case Statistic::oadev:
-        case Statistic::totdev: return (points - 1) / 2;
-        case Statistic::mdev:
-        case Statistic::tdev:
-        case Statistic::mtotdev:
-        case Statistic::ttotdev: return points / 3;
-        case Statistic::hdev:
-        case Statistic::ohdev:
-        case Statistic::htotdev: return (points - 1) / 3;
-        default: return 0;  // the statistics of other headers: placeholder until they land
-    }
-}
+std::int64_t max_cluster_size(Statistic stat, std::int64_t points);
 
 /// Third differences (normalised by 6τ², noise identified with up to 3 differences).
-inline bool hadamard_family(Statistic stat) {
-    return stat == Statistic::hdev || stat == Statistic::ohdev || stat == Statistic::htotdev;
-}
+bool hadamard_family(Statistic stat);
 
 /// The statistics whose terms are m-point averages of phase (normalised by 2m²τ²).
-inline bool modified_family(Statistic stat) {
-    return stat == Statistic::mdev || stat == Statistic::tdev || stat == Statistic::mtotdev || stat == Statistic::ttotdev;
-}
+bool modified_family(Statistic stat);
 
 /// The windowed total variances: every term needs a gap-free window of 3m samples.
-inline bool windowed_total(Statistic stat) {
-    return stat == Statistic::mtotdev || stat == Statistic::ttotdev || stat == Statistic::htotdev;
-}
+bool windowed_total(Statistic stat);
 
 /// The statistics with a Stable32 bias rule (BiasCorrection); of these MTOT and TTOT have factor 1, as in
 /// Stable32 1.60, whose PHASE.DAT runs with α identified and with α = 0 give the same values.
-inline bool total_family(Statistic stat) { return stat == Statistic::totdev || windowed_total(stat); }
+bool total_family(Statistic stat);
 
 /// The factor Stable32 divides the variance of `stat` by at noise type α (total_sums.hpp); 1 when none.
-inline double stable32_bias(Statistic stat, int alpha, std::int64_t m, std::int64_t points) {
-    if (stat == Statistic::totdev) return totvar_bias(alpha, m, points);
-    if (stat == Statistic::htotdev) return htotvar_bias(alpha, m);
-    return 1.0;
-}
+double stable32_bias(Statistic stat, int alpha, std::int64_t m, std::int64_t points);
 
 /// EDF of one point: Greenhall & Riley (2003) for the Allan and Hadamard families, SP 1065 Table 7 for TOTDEV,
 /// Stable32's fits for MTOT (TTOT alike) and HTOT (edf.hpp).
-inline double edf_of(Statistic stat, int alpha, std::int64_t m, std::int64_t points) {
-    switch (stat) {
-        case Statistic::adev: return edf_greenhall(alpha, 2, m, points, false, false);
-        case Statistic::oadev: return edf_greenhall(alpha, 2, m, points, true, false);
-        case Statistic::mdev:
-        case Statistic::tdev: return edf_greenhall(alpha, 2, m, points, true, true);
-        case Statistic::hdev: return edf_greenhall(alpha, 3, m, points, false, false);
-        case Statistic::ohdev: return edf_greenhall(alpha, 3, m, points, true, false);
-        case Statistic::totdev: return edf_totdev(alpha, m, points);
-        case Statistic::mtotdev:
-        case Statistic::ttotdev: return edf_mtotdev(alpha, m, points);
-        case Statistic::htotdev: return edf_htotdev(alpha, m, points);
-        default: return 0;
-    }
-}
+double edf_of(Statistic stat, int alpha, std::int64_t m, std::int64_t points);
 
 /// How many squares the estimate sums, the most degrees of freedom it can have: one per term, but 6m per
 /// window for MTOT, TTOT and HTOT (whose terms are means over the 6m positions of a reflected window).
-inline double squared_terms(Statistic stat, std::int64_t n, std::int64_t m) {
-    const bool window = windowed_total(stat) && !(stat == Statistic::htotdev && m == 1);  // HTOT is OHDEV at m = 1
-    return static_cast<double>(n) * (window ? 6.0 * static_cast<double>(m) : 1.0);
-}
+double squared_terms(Statistic stat, std::int64_t n, std::int64_t m);
 
 /// The phase points the EDF of a point is computed for. Strict policy: all N_x (gaps are not counted,
 /// as released). Tolerant policy: the valid samples in the terms used, + 1 (rate data), at least one

@@ -15,10 +15,6 @@
 #include <allan/parallel.hpp>
 #include <allan/simd.hpp>
 
-#if ALLAN_SIMD_X86
-#include <immintrin.h>
-#endif
-
 #include <Eigen/Core>
 
 #include <algorithm>
@@ -98,54 +94,9 @@ void add_difference_sums(const Acc* p, std::int64_t count, std::int64_t lagged, 
 }
 
 #if ALLAN_SIMD_X86
-// The same sums on double with AVX2+FMA: u for eight lanes from loads of p at offsets 0 … Q + 1, the
-// lagged products from u of lanes j and j + 1 (two overlapping loads), two accumulators each.
-// The Q-th difference of p minus c at j … j + 3 (a lambda would not inherit the target).
-template <int Q>
-__attribute__((target("avx2,fma"))) inline __m256d shifted_difference4(const double* p, std::int64_t j, __m256d c) {
-    __m256d v = _mm256_sub_pd(_mm256_loadu_pd(p + j + Q), c);
-    for (int i = 1; i <= Q; ++i) v = _mm256_fmadd_pd(_mm256_set1_pd(difference_weights[Q][i]), _mm256_loadu_pd(p + j + Q - i), v);
-    return v;
-}
-
-template <int Q>
-__attribute__((target("avx2,fma"))) void add_difference_sums_avx2(const double* p, std::int64_t count, std::int64_t lagged,
-                                                                  double c, Lag1Sums<double>& out) {
-    const __m256d shift = _mm256_set1_pd(c);
-    __m256d s0 = _mm256_setzero_pd(), s1 = s0, q0 = s0, q1 = s0, r0 = s0, r1 = s0;
-    const std::int64_t whole = std::min(count, lagged) / 8 * 8;
-    for (std::int64_t j = 0; j < whole; j += 8) {
-        const __m256d a0 = shifted_difference4<Q>(p, j, shift), b0 = shifted_difference4<Q>(p, j + 1, shift);
-        const __m256d a1 = shifted_difference4<Q>(p, j + 4, shift), b1 = shifted_difference4<Q>(p, j + 5, shift);
-        s0 = _mm256_add_pd(s0, a0);
-        s1 = _mm256_add_pd(s1, a1);
-        q0 = _mm256_fmadd_pd(a0, a0, q0);
-        q1 = _mm256_fmadd_pd(a1, a1, q1);
-        r0 = _mm256_fmadd_pd(a0, b0, r0);
-        r1 = _mm256_fmadd_pd(a1, b1, r1);
-    }
-    alignas(32) double lane[3][4];
-    _mm256_store_pd(lane[0], _mm256_add_pd(s0, s1));
-    _mm256_store_pd(lane[1], _mm256_add_pd(q0, q1));
-    _mm256_store_pd(lane[2], _mm256_add_pd(r0, r1));
-    double sum = (lane[0][0] + lane[0][1]) + (lane[0][2] + lane[0][3]);
-    double squares = (lane[1][0] + lane[1][1]) + (lane[1][2] + lane[1][3]);
-    double products = (lane[2][0] + lane[2][1]) + (lane[2][2] + lane[2][3]);
-    auto one = [&](std::int64_t j) {
-        double v = p[j + Q] - c;
-        for (int i = 1; i <= Q; ++i) v += difference_weights[Q][i] * p[j + Q - i];
-        return v;
-    };
-    for (std::int64_t j = whole; j < count; ++j) {
-        const double a = one(j);
-        sum += a;
-        squares += a * a;
-        if (j < lagged) products += a * one(j + 1);
-    }
-    out.sum += sum;
-    out.squares += squares;
-    out.lagged += products;
-}
+/// The same sums on double with AVX2+FMA, q <= 4 (compiled in liballan: src/core/simd_kernels.cpp).
+void add_difference_sums_avx2(int q, const double* p, std::int64_t count, std::int64_t lagged, double c,
+                              Lag1Sums<double>& out);
 #endif
 
 // to[i] = from[2i] for i < (points + 1) / 2, in place when to == from (each step loads before it stores,
@@ -158,18 +109,8 @@ std::int64_t keep_even_points_portable(const Acc* from, std::int64_t points, Acc
 }
 
 #if ALLAN_SIMD_X86
-__attribute__((target("avx2,fma"))) inline std::int64_t keep_even_points_avx2(const double* from, std::int64_t points, double* to) {
-    const std::int64_t kept = (points + 1) / 2;
-    std::int64_t i = 0;
-    for (; 2 * i + 16 <= points; i += 8) {
-        const __m256d v0 = _mm256_loadu_pd(from + 2 * i), v1 = _mm256_loadu_pd(from + 2 * i + 4);
-        const __m256d v2 = _mm256_loadu_pd(from + 2 * i + 8), v3 = _mm256_loadu_pd(from + 2 * i + 12);
-        _mm256_storeu_pd(to + i, _mm256_permute4x64_pd(_mm256_unpacklo_pd(v0, v1), 0xD8));  // lanes 0, 2 of each
-        _mm256_storeu_pd(to + i + 4, _mm256_permute4x64_pd(_mm256_unpacklo_pd(v2, v3), 0xD8));
-    }
-    for (; i < kept; ++i) to[i] = from[2 * i];
-    return kept;
-}
+/// keep_even_points_portable on double with AVX2 (compiled in liballan: src/core/simd_kernels.cpp).
+std::int64_t keep_even_points_avx2(const double* from, std::int64_t points, double* to);
 #endif
 
 template <class Acc>
@@ -185,7 +126,7 @@ template <int Q, class Acc>
 void add_difference_sums_dispatched(const Acc* p, std::int64_t count, std::int64_t lagged, Acc c, Lag1Sums<Acc>& out) {
 #if ALLAN_SIMD_X86
     if constexpr (std::is_same_v<Acc, double>) {
-        if (simd_path() != SimdPath::portable) return add_difference_sums_avx2<Q>(p, count, lagged, c, out);
+        if (simd_path() != SimdPath::portable) return add_difference_sums_avx2(Q, p, count, lagged, c, out);
     }
 #endif
     add_difference_sums<Q>(p, count, lagged, c, out);

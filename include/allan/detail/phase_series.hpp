@@ -207,7 +207,9 @@ void cumulative_block(const Eigen::DenseBase<Derived>& y, std::int64_t first, st
         out[k + 3] = off_hi + (off_lo + (hi + (lo + p4)));
         neumaier_add(hi, lo, p4);  // the running total, compensated
     }
-    for (; k < count; ++k) {
+    // The last count % 4 samples; the bound of 3 tells GCC so (at -O3 it otherwise warns of an overflow in
+    // iterations this loop never reaches).
+    for (int tail = 0; tail < 3 && k < count; ++tail, ++k) {
         neumaier_add(hi, lo, centred(k));
         out[k] = off_hi + (off_lo + (hi + lo));
     }

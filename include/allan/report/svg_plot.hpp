@@ -6,7 +6,7 @@
 /// What is drawn, and what a reader (or a test) can rely on in the document:
 ///  - axis ranges from every drawable value (x, y, y_lo, y_hi) of every series, widened to whole decades;
 ///    when the data fill less than half of that, to the nearest ticks d·10^k (d = 1 … 9) instead;
-///  - decade ticks labelled 10^k (the exponent a raised <tspan>, "10⁻³"), minor ticks at 2 … 9 · 10^k,
+///  - decade ticks labelled 10^k (the exponent a raised `<tspan>`, "10⁻³"), minor ticks at 2 … 9 · 10^k,
 ///    light grid lines at the labelled ticks; labels `<text class="x-tick-label" data-value="V">`
 ///    (and y-tick-label); in a sub-decade range 2 and 5 · 10^k are labelled too ("2×10^k"), or every
 ///    tick where that gives fewer than three labels;
@@ -46,7 +46,7 @@ struct PlotSeries {
     std::vector<double> x, y;        ///< points; a value that is not drawable breaks the line there
     std::vector<double> y_lo, y_hi;  ///< interval bars: both empty, or both of x's size; a bar is drawn
                                      ///< where x, y_lo and y_hi are drawable
-    std::string css_class;           ///< class attribute of the series' <g> ("data", "model", ...); empty: "series"
+    std::string css_class;           ///< class attribute of the series' `<g>` ("data", "model", ...); empty: "series"
 };
 
 /// A chart with logarithmic x and y axes.

@@ -1,5 +1,5 @@
-# A consumer of the installed package that uses only the headers (allan::allan). The test configures it
-# with find_package(ZLIB) and find_package(GeographicLib) disabled, as on a machine without them: it must
+# A consumer of the installed package that uses only allan::allan (the headers and liballan). The test
+# configures it with find_package(ZLIB), (GeographicLib) and (Boost) disabled, as on a machine without them: it must
 # still find allan, without allan::io; with ALLAN_REQUIRE_IO=ON (COMPONENTS io) it must fail.
 cmake_minimum_required(VERSION 3.20)
 project(allan_header_only_consumer LANGUAGES CXX)
@@ -13,7 +13,7 @@ endif()
 find_package(allan 0.1 REQUIRED)
 foreach(target IN ITEMS allan::io ZLIB::ZLIB GeographicLib::GeographicLib)
   if(TARGET ${target})
-    message(FATAL_ERROR "a header-only find_package(allan) defined ${target}")
+    message(FATAL_ERROR "find_package(allan) without zlib and GeographicLib defined ${target}")
   endif()
 endforeach()
 

@@ -1,4 +1,4 @@
-// Header-only use of the installed package: exits 0 if the overlapping AVAR of the alternating rate series
+// allan::allan alone from the installed package (headers and liballan): exits 0 if the overlapping AVAR of the alternating rate series
 // +1, −1, +1, … is 2 at m = 1 (each term (ȳ_{i+1} − ȳ_i)²/2 = 4/2) and 0 at m = 2 (every pair averages to 0),
 // and allan::version() is the package's version.
 
