@@ -9,6 +9,7 @@
 #include <allan/detail/normal_generator.hpp>
 #include <allan/edf.hpp>
 #include <allan/kalman.hpp>
+#include <allan/model_spec.hpp>
 #include <allan/models.hpp>
 #include <allan/variance.hpp>
 
@@ -234,6 +235,32 @@ TEST(KalmanExport, PaperTable3UpAxisMatrices) {
     EXPECT_EQ(s.H(0), 1.0);
     EXPECT_EQ(s.H(1), 1.0);
     EXPECT_FALSE(s.band.has_value());
+}
+
+// Each state's dynamics and role as enums, with the same words as the strings the JSON writes.
+TEST(KalmanExport, StatesSayTheirDynamicsAndRoleAsEnumsAndWords) {
+    using allan::StateDynamics;
+    using allan::StateRole;
+    const StateSpaceModel s = allan::to_state_space(
+        allan::parse_model("gm(tc=100, sigma=1) + rw(K=1e-3) + ramp(R=1e-6) + quant(Q=0.01) + sine(A=0.1, f=0.001) + "
+                           "gm2(sigma=1, w0=0.1)"),
+        1.0);
+    const std::vector<std::pair<StateDynamics, StateRole>> expected = {
+        {StateDynamics::gm, StateRole::only},      {StateDynamics::rw, StateRole::only},
+        {StateDynamics::ramp, StateRole::offset},  {StateDynamics::ramp, StateRole::rate},
+        {StateDynamics::quant, StateRole::next},   {StateDynamics::quant, StateRole::current},
+        {StateDynamics::sine, StateRole::in_phase}, {StateDynamics::sine, StateRole::quadrature},
+        {StateDynamics::gm2, StateRole::value},    {StateDynamics::gm2, StateRole::rate}};
+    const std::vector<std::pair<std::string, std::string>> words = {
+        {"gm", ""}, {"rw", ""}, {"ramp", "offset"}, {"ramp", "rate"}, {"quant", "next"}, {"quant", "current"},
+        {"sine", "in_phase"}, {"sine", "quadrature"}, {"gm2", "value"}, {"gm2", "rate"}};
+    ASSERT_EQ(s.states.size(), expected.size());
+    for (std::size_t i = 0; i < expected.size(); ++i) {
+        EXPECT_EQ(s.states[i].dynamics, expected[i].first) << i;
+        EXPECT_EQ(s.states[i].state_role, expected[i].second) << i;
+        EXPECT_EQ(s.states[i].type, words[i].first) << i;
+        EXPECT_EQ(s.states[i].role, words[i].second) << i;
+    }
 }
 
 TEST(KalmanExport, RampRateStateIsNotMeasuredAndRandomWalkStartsAtZero) {

@@ -69,6 +69,7 @@ TEST(Nmea, ChecksumHelperMatchesTheRealFile) {
 TEST(Nmea, ClasL6Session) {
     const SolutionFile f = read_nmea(allan::test::data_path("gnss/ref_L6.nmea.gz"));
     EXPECT_EQ(f.format, "nmea");
+    EXPECT_EQ(f.source_format, allan::io::SolutionFormat::nmea);
     EXPECT_EQ(f.kind, allan::io::PositionKind::geodetic);
     EXPECT_EQ(f.time_system, allan::io::TimeSystem::utc);
     EXPECT_EQ(f.skipped, 0);

@@ -55,6 +55,7 @@ TEST(PboPos, SyntheticFile) {
     const SolutionFile f = parse_pbo_pos(kHeader + kRow1 + kRow2 + kRow3, "s.pos");
     EXPECT_EQ(f.path, "s.pos");
     EXPECT_EQ(f.format, "pbo");
+    EXPECT_EQ(f.source_format, allan::io::SolutionFormat::pbo);
     EXPECT_EQ(f.kind, allan::io::PositionKind::enu);
     EXPECT_EQ(f.time_system, allan::io::TimeSystem::gpst);
     EXPECT_EQ(f.skipped, 0);

@@ -210,6 +210,7 @@ TEST(RtklibPos, Demo1EnuBaseline) {
 TEST(RtklibPos, MalibPppLlhCalendar) {
     const SolutionFile f = read_rtklib_pos(allan::test::data_path(kPpp));
     EXPECT_EQ(f.format, "rtklib-llh");
+    EXPECT_EQ(f.source_format, allan::io::SolutionFormat::rtklib_llh);
     EXPECT_EQ(f.kind, PositionKind::geodetic);
     EXPECT_EQ(f.time_system, TimeSystem::gpst);
     EXPECT_FALSE(f.reference_geodetic);
@@ -307,10 +308,12 @@ TEST(RtklibPos, FormatOverrideWithoutHeader) {
     EXPECT_EQ(parse_rtklib_pos(text, "x", RtklibFormat::llh).epochs.size(), 3600u);
     const SolutionFile enu = parse_rtklib_pos(rows, "x", RtklibFormat::enu);
     EXPECT_EQ(enu.format, "rtklib-enu");
+    EXPECT_EQ(enu.source_format, allan::io::SolutionFormat::rtklib_enu);
     EXPECT_EQ(enu.kind, PositionKind::enu);
     EXPECT_EQ(enu.epochs.size(), 3600u);
     const SolutionFile xyz = parse_rtklib_pos(rows, "x", RtklibFormat::xyz);
     EXPECT_EQ(xyz.format, "rtklib-xyz");
+    EXPECT_EQ(xyz.source_format, allan::io::SolutionFormat::rtklib_xyz);
     EXPECT_EQ(xyz.kind, PositionKind::ecef);
     EXPECT_EQ(xyz.time_system, TimeSystem::gpst);
 }

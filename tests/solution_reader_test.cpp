@@ -45,6 +45,7 @@ TEST(SolutionReader, DetectsEachRealFormat) {
     using allan::test::pbo_sample::kRow2;
     const std::string pbo = write("sample.pbo.pos", kHeader + kRow1 + kRow2);
     EXPECT_EQ(read_solution(pbo).format, "pbo");
+    EXPECT_EQ(read_solution(pbo).source_format, allan::io::SolutionFormat::pbo);
     EXPECT_TRUE(is_solution_file(pbo));
     EXPECT_FALSE(is_solution_file(data_path("stable32/PHASE.DAT")));
 }
@@ -86,6 +87,7 @@ TEST(SolutionReader, GenericTableOfTimeAndEcef) {
                                    "2 6378137.0 0.00 0.0\n"
                                    "3 6378136.5 -0.25 0.5\n");
     const SolutionFile f = read_solution(path, "table:xyz:1,2,3,4");
+    EXPECT_EQ(f.source_format, allan::io::SolutionFormat::table);
     ASSERT_EQ(f.epochs.size(), 3u);
     const ErrorSeries s = gnss_errors(f, ReferenceChoice::at(Geodetic{0, 0, 0}));
     EXPECT_EQ(s.grid.tau0, 1.0);

@@ -101,6 +101,7 @@ TEST(Ubx, HighPrecisionPositionsWeeksAndQuality) {
     }
     const SolutionFile f = parse_ubx(bytes, "hp.ubx");
     EXPECT_EQ(f.format, "ubx-nav-hpposllh");
+    EXPECT_EQ(f.source_format, allan::io::SolutionFormat::ubx);
     EXPECT_EQ(f.kind, allan::io::PositionKind::geodetic);
     EXPECT_EQ(f.time_system, allan::io::TimeSystem::gpst);
     ASSERT_EQ(f.epochs.size(), 4u);

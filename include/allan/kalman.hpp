@@ -91,8 +91,22 @@ struct StateParameter {
     double value = 0;
 };
 
+/// The dynamics of a state (StateDescription::dynamics): the model term's state-space form it belongs to.
+enum class StateDynamics { gm, rw, ramp, quant, sine, gm2 };
+
+/// A state's place within its term (StateDescription::state_role); `only` for one-state terms (gm, rw).
+enum class StateRole { only, offset, rate, next, current, in_phase, quadrature, value };
+
+/// "gm", "rw", "ramp", "quant", "sine" or "gm2", as StateDescription::type and the JSON write it.
+const char* to_string(StateDynamics dynamics);
+
+/// "offset", "rate", "next", "current", "in_phase", "quadrature", "value"; "" for StateRole::only.
+const char* to_string(StateRole role);
+
 /// What one state of a StateSpaceModel is, for a reader and for the JSON of `allan kalman`.
 struct StateDescription {
+    StateDynamics dynamics = StateDynamics::gm;  ///< its dynamics (`type` in words)
+    StateRole state_role = StateRole::only;      ///< its place within a two-state term (`role` in words)
     std::string type;     ///< its dynamics: "gm", "rw", "ramp", "quant", "sine" or "gm2"
     std::string role;     ///< within a two-state term: "offset"/"rate" (ramp), "next"/"current" (quant),
                           ///< "in_phase"/"quadrature" (sine), "value"/"rate" (gm2); "" for one-state terms
@@ -158,7 +172,7 @@ StateBlock empty_block(std::size_t term, Eigen::Index n);
 
 ContinuousForm continuous_form(Eigen::MatrixXd F, Eigen::MatrixXd L, Eigen::MatrixXd Qc);
 
-StateDescription describe(const char* type, const char* role, const char* source, std::size_t term,
+StateDescription describe(StateDynamics dynamics, StateRole role, const char* source, std::size_t term,
                                  std::vector<StateParameter> params);
 
 /// A term's parameters, named and in SPEC order, for its StateDescription.

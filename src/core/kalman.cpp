@@ -11,6 +11,32 @@
 
 namespace allan {
 
+const char* to_string(StateDynamics dynamics) {
+    switch (dynamics) {
+        case StateDynamics::gm: return "gm";
+        case StateDynamics::rw: return "rw";
+        case StateDynamics::ramp: return "ramp";
+        case StateDynamics::quant: return "quant";
+        case StateDynamics::sine: return "sine";
+        case StateDynamics::gm2: return "gm2";
+    }
+    return "";
+}
+
+const char* to_string(StateRole role) {
+    switch (role) {
+        case StateRole::only: return "";
+        case StateRole::offset: return "offset";
+        case StateRole::rate: return "rate";
+        case StateRole::next: return "next";
+        case StateRole::current: return "current";
+        case StateRole::in_phase: return "in_phase";
+        case StateRole::quadrature: return "quadrature";
+        case StateRole::value: return "value";
+    }
+    return "";
+}
+
 namespace detail::kalman {
 
 void check_step(double dt) { models::require_positive(dt, "to_state_space", "dt", " s"); }
@@ -29,9 +55,9 @@ ContinuousForm continuous_form(Eigen::MatrixXd F, Eigen::MatrixXd L, Eigen::Matr
     return {std::move(F), std::move(L), std::move(Qc)};
 }
 
-StateDescription describe(const char* type, const char* role, const char* source, std::size_t term,
+StateDescription describe(StateDynamics dynamics, StateRole role, const char* source, std::size_t term,
                                  std::vector<StateParameter> params) {
-    return {type, role, source, term, std::move(params)};
+    return {dynamics, role, to_string(dynamics), to_string(role), source, term, std::move(params)};
 }
 
 }  // namespace detail::kalman
@@ -55,7 +81,7 @@ StateBlock state_block(const GaussMarkov& t, double dt, std::size_t term, const 
     b.Qd(0, 0) = -variance * std::expm1(-2.0 * dt / t.tc);  // exact for dt ≪ Tc too
     b.P0(0, 0) = variance;
     b.H(0) = 1;
-    b.states.push_back(detail::kalman::describe("gm", "", source, term, detail::kalman::state_parameters(t)));
+    b.states.push_back(detail::kalman::describe(StateDynamics::gm, StateRole::only, source, term, detail::kalman::state_parameters(t)));
     return b;
 }
 
@@ -68,7 +94,7 @@ StateBlock state_block(const RandomWalk& t, double dt, std::size_t term) {
     b.Phi(0, 0) = 1;
     b.Qd(0, 0) = t.K * t.K * dt;
     b.H(0) = 1;
-    b.states.push_back(detail::kalman::describe("rw", "", "rw", term, detail::kalman::state_parameters(t)));
+    b.states.push_back(detail::kalman::describe(StateDynamics::rw, StateRole::only, "rw", term, detail::kalman::state_parameters(t)));
     return b;
 }
 
@@ -84,8 +110,8 @@ StateBlock state_block(const RateRamp& t, double dt, std::size_t term) {
     b.Phi << 1, dt, 0, 1;
     b.P0(1, 1) = t.R * t.R;
     b.H(0) = 1;
-    b.states.push_back(detail::kalman::describe("ramp", "offset", "ramp", term, detail::kalman::state_parameters(t)));
-    b.states.push_back(detail::kalman::describe("ramp", "rate", "ramp", term, detail::kalman::state_parameters(t)));
+    b.states.push_back(detail::kalman::describe(StateDynamics::ramp, StateRole::offset, "ramp", term, detail::kalman::state_parameters(t)));
+    b.states.push_back(detail::kalman::describe(StateDynamics::ramp, StateRole::rate, "ramp", term, detail::kalman::state_parameters(t)));
     return b;
 }
 
@@ -98,8 +124,8 @@ StateBlock state_block(const Quantization& t, double dt, std::size_t term) {
     b.Qd(0, 0) = variance;
     b.P0 = variance * Eigen::MatrixXd::Identity(2, 2);
     b.H << 1, -1;
-    b.states.push_back(detail::kalman::describe("quant", "next", "quant", term, detail::kalman::state_parameters(t)));
-    b.states.push_back(detail::kalman::describe("quant", "current", "quant", term, detail::kalman::state_parameters(t)));
+    b.states.push_back(detail::kalman::describe(StateDynamics::quant, StateRole::next, "quant", term, detail::kalman::state_parameters(t)));
+    b.states.push_back(detail::kalman::describe(StateDynamics::quant, StateRole::current, "quant", term, detail::kalman::state_parameters(t)));
     return b;
 }
 
@@ -117,8 +143,8 @@ StateBlock state_block(const Sinusoid& t, double dt, std::size_t term) {
     b.Phi << std::cos(theta), std::sin(theta), -std::sin(theta), std::cos(theta);
     b.P0 = 0.5 * t.A * t.A * Eigen::MatrixXd::Identity(2, 2);
     b.H(0) = 1;
-    b.states.push_back(detail::kalman::describe("sine", "in_phase", "sine", term, detail::kalman::state_parameters(t)));
-    b.states.push_back(detail::kalman::describe("sine", "quadrature", "sine", term, detail::kalman::state_parameters(t)));
+    b.states.push_back(detail::kalman::describe(StateDynamics::sine, StateRole::in_phase, "sine", term, detail::kalman::state_parameters(t)));
+    b.states.push_back(detail::kalman::describe(StateDynamics::sine, StateRole::quadrature, "sine", term, detail::kalman::state_parameters(t)));
     return b;
 }
 
@@ -137,8 +163,8 @@ StateBlock state_block(const SecondOrderGaussMarkov& t, double dt, std::size_t t
     b.P0(0, 0) = t.sigma * t.sigma;
     b.P0(1, 1) = t.w0 * t.w0 * t.sigma * t.sigma;
     b.H(0) = 1;
-    b.states.push_back(detail::kalman::describe("gm2", "value", "gm2", term, detail::kalman::state_parameters(t)));
-    b.states.push_back(detail::kalman::describe("gm2", "rate", "gm2", term, detail::kalman::state_parameters(t)));
+    b.states.push_back(detail::kalman::describe(StateDynamics::gm2, StateRole::value, "gm2", term, detail::kalman::state_parameters(t)));
+    b.states.push_back(detail::kalman::describe(StateDynamics::gm2, StateRole::rate, "gm2", term, detail::kalman::state_parameters(t)));
     return b;
 }
 

@@ -169,6 +169,7 @@ public:
     Reader(std::string_view text, const std::string& source, const NmeaOptions& options) : text_(text), source_(source), p_(source) {
         out_.path = source;
         out_.format = "nmea";
+        out_.source_format = SolutionFormat::nmea;
         out_.kind = PositionKind::geodetic;
         out_.time_system = TimeSystem::utc;
         if (!options.date.empty()) {

@@ -63,6 +63,7 @@ SolutionFile parse_pbo_pos(const std::string& text, const std::string& source) {
     SolutionFile out;
     out.path = source;
     out.format = "pbo";
+    out.source_format = SolutionFormat::pbo;
     out.kind = PositionKind::enu;
     out.time_system = TimeSystem::gpst;
 

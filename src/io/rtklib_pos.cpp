@@ -418,14 +418,17 @@ void finish(SolutionFile& out, const Header& h, RtklibFormat format, const std::
         case Layout::llh_deg:
         case Layout::llh_dms:
             out.format = "rtklib-llh";
+            out.source_format = SolutionFormat::rtklib_llh;
             out.kind = PositionKind::geodetic;
             break;
         case Layout::xyz:
             out.format = "rtklib-xyz";
+            out.source_format = SolutionFormat::rtklib_xyz;
             out.kind = PositionKind::ecef;
             break;
         case Layout::enu:
             out.format = "rtklib-enu";
+            out.source_format = SolutionFormat::rtklib_enu;
             out.kind = PositionKind::enu;
             break;
     }

@@ -61,6 +61,7 @@ SolutionFile read_table(const std::string& path, const std::string& spec) {
     SolutionFile f;
     f.path = path;
     f.format = "table";
+    f.source_format = SolutionFormat::table;
     f.kind = kind == "llh" ? PositionKind::geodetic : kind == "xyz" ? PositionKind::ecef : PositionKind::enu;
     for (Eigen::Index i = 0; i < t.rows; ++i) {
         SolutionEpoch e;

@@ -283,6 +283,7 @@ private:
         std::size_t best = kSources;
         for (const Kept& k : kept_) best = std::min(best, k.source);
         out_.format = kFormat[best];
+        out_.source_format = SolutionFormat::ubx;
         out_.kind = is_geodetic(best) ? PositionKind::geodetic : PositionKind::ecef;
         std::array<std::int64_t, kSources> from{};
         for (const Kept& k : kept_) {

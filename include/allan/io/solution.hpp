@@ -22,6 +22,10 @@ enum class PositionKind {
     enu,       ///< a, b, c = east, north, up [m] from a base (RTKLIB e/n/u-baseline, PBO dE/dN/dU)
 };
 
+/// Which reader a solution file was read by (SolutionFile::source_format; `format` says it in words, with
+/// the UBX message that gave the positions).
+enum class SolutionFormat { rtklib_llh, rtklib_xyz, rtklib_enu, nmea, ubx, pbo, table };
+
 /// The time system of the epochs' labels (RTKLIB writes GPST, UTC or JST; NMEA is UTC).
 enum class TimeSystem { gpst, utc, jst };
 
@@ -57,6 +61,7 @@ struct SolutionFile {
     /// "ubx-nav-hpposecef", "ubx-nav-pvt", "ubx-nav-posllh", "ubx-nav-sol", "ubx-nav-posecef" (the UBX
     /// message that gave the positions; notes say when some epochs came from a lower-precision one)
     std::string format;
+    SolutionFormat source_format = SolutionFormat::table;  ///< the same, as an enum
     PositionKind kind = PositionKind::geodetic;
     TimeSystem time_system = TimeSystem::gpst;
     std::vector<SolutionEpoch> epochs;
