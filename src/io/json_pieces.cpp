@@ -9,6 +9,15 @@ namespace allan::io::json {
 
 nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
+const PointVerdict* verdict_at(const FitResult& fit, const Curve& curve, std::size_t k) {
+    return fit.verdict.points.size() == curve.size() ? &fit.verdict.points[k] : nullptr;
+}
+
+double model_dev_at(const FitResult& fit, const Curve& curve, std::size_t k) {
+    if (const PointVerdict* v = verdict_at(fit, curve, k)) return v->model_dev;
+    return std::sqrt(avar_discrete(fit.model, curve[k].m, curve.tau0));
+}
+
 nlohmann::json curve_points_json(const Curve& curve) {
     nlohmann::json points = nlohmann::json::array();
     for (const CurvePoint& p : curve) {
@@ -50,18 +59,13 @@ nlohmann::json fit_json(const std::string& name, const Curve& curve, const FitRe
     }
     // The verdict holds the model's value at every point (as the fit evaluated it); a verdict that does not
     // match the curve (none was made) leaves the ratio and inside95 out.
-    const bool judged = fit.verdict.points.size() == curve.size();
     nlohmann::json points = nlohmann::json::array();
     for (std::size_t k = 0; k < curve.size(); ++k) {
         const CurvePoint& q = curve[k];
-        nlohmann::json point = {{"m", q.m}, {"tau", q.tau}, {"dev", q.dev()}, {"edf", q.edf}};
-        if (judged) {
-            const PointVerdict& v = fit.verdict.points[k];
-            point["model_dev"] = v.model_dev;
-            point["ratio"] = number_or_null(v.ratio);
-            point["inside95"] = v.inside;
-        } else {
-            point["model_dev"] = std::sqrt(avar_discrete(fit.model, q.m, curve.tau0));
+        nlohmann::json point = {{"m", q.m}, {"tau", q.tau}, {"dev", q.dev()}, {"edf", q.edf}, {"model_dev", model_dev_at(fit, curve, k)}};
+        if (const PointVerdict* v = verdict_at(fit, curve, k)) {
+            point["ratio"] = number_or_null(v->ratio);
+            point["inside95"] = v->inside;
         }
         points.push_back(point);
     }

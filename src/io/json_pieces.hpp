@@ -23,6 +23,13 @@ nlohmann::json number_or_null(double x);
 /// is not 1; what a point lacks (an interval, an EDF, a noise type) is null.
 nlohmann::json curve_points_json(const Curve& curve);
 
+/// The verdict of the fit at point k of the curve it was fitted to; nullptr when the fit's verdict does not
+/// cover that curve (none was made).
+const PointVerdict* verdict_at(const FitResult& fit, const Curve& curve, std::size_t k);
+
+/// The model's deviation at point k: the verdict's value where there is one, else √avar_discrete.
+double model_dev_at(const FitResult& fit, const Curve& curve, std::size_t k);
+
 /// `allan fit`'s series object: name, model (SPEC), terms [{type, params, sd, identifiable, note}], cost,
 /// points_used, uncertainty, points [{m, tau, dev, edf, model_dev, ratio, inside95}], verdict (verdict_json),
 /// and check (check_json) when a predictive check is given. An sd that is not finite (unknown) is null;

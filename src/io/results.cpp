@@ -52,14 +52,14 @@ void write_csv(std::ostream& out, const Curve& curve) {
 }
 
 void write_csv(std::ostream& out, const FitResult& fit, const Curve& curve) {
-    // The same model values and verdict as to_json's points (json_pieces.hpp, fit_json).
-    const nlohmann::json points = json::fit_json("", curve, fit)["points"];
     out << "m,tau,dev,edf,model_dev,ratio,inside95\n";
-    const auto number = [](const nlohmann::json& v) { return v.is_number() ? csv_number(v.get<double>()) : ""; };
-    for (const nlohmann::json& p : points)
-        out << p["m"].get<std::int64_t>() << ',' << number(p["tau"]) << ',' << number(p["dev"]) << ','
-            << number(p["edf"]) << ',' << number(p["model_dev"]) << ',' << number(p.value("ratio", nlohmann::json()))
-            << ',' << (p.contains("inside95") ? (p["inside95"].get<bool>() ? "true" : "false") : "") << '\n';
+    for (std::size_t k = 0; k < curve.size(); ++k) {
+        const CurvePoint& p = curve[k];
+        const PointVerdict* v = json::verdict_at(fit, curve, k);  // the same values as to_json's points
+        out << p.m << ',' << csv_number(p.tau) << ',' << csv_number(p.dev()) << ',' << csv_number(p.edf) << ','
+            << csv_number(json::model_dev_at(fit, curve, k)) << ',' << (v ? csv_number(v->ratio) : "") << ','
+            << (v ? (v->inside ? "true" : "false") : "") << '\n';
+    }
 }
 
 }  // namespace allan::io
