@@ -129,6 +129,40 @@ TEST(CliBinary, TwoDimensionalNpyColumnsAndFloat32) {
     EXPECT_EQ(dev_json("--input " + quoted(f32_path)), dev_json("--input " + quoted(f32_txt)));
 }
 
+// fit and psd read a series as dev does (one add_series_options): the same JSON from a .f64 file, from raw
+// bytes with --format f64, and from the text of the same values; --column as dev takes it.
+TEST(CliBinary, FitAndPsdReadBinaryInputAsTheTextOfTheSameValues) {
+    const std::vector<double> a = series(4096, false), b = series(4096, false);
+    std::string text, raw_b;
+    char line[80];
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        std::snprintf(line, sizeof line, "%.17g %.17g\n", a[i], b[i] * 0.5 + a[i]);
+        text += line;
+        put_f64(raw_b, b[i] * 0.5 + a[i]);
+    }
+    const std::string txt = scratch_path("fp.txt"), f64 = scratch_path("fp_b.f64"), raw = scratch_path("fp_b.raw");
+    write_file(txt, text);
+    write_file(f64, raw_b);
+    write_file(raw, raw_b);
+    for (const std::string command : {"fit --model 'white(N=1) + rw(K=1e-3)'", "psd"}) {
+        const auto json = [&](const std::string& args) {
+            const CommandResult r = run_allan(command + " " + args + " --json");
+            EXPECT_EQ(r.status, 0) << command << " " << args << ": " << r.err;
+            return r.status == 0 ? nlohmann::json::parse(r.out) : nlohmann::json();
+        };
+        const nlohmann::json from_text = json("--input " + quoted(txt) + " --column 2");
+        ASSERT_FALSE(from_text.is_null()) << command;
+        // The series is named by its column: "2" from the text, "1" from the one-column binary file.
+        nlohmann::json expected = from_text;
+        expected["series"][0]["name"] = "1";
+        EXPECT_EQ(json("--input " + quoted(f64)), expected) << command;
+        EXPECT_EQ(json("--input " + quoted(raw) + " --format f64"), expected) << command;
+        EXPECT_EQ(json("--input " + quoted(txt) + " --columns 2"), from_text) << command;
+    }
+    expect_one_line_failure("psd --input " + quoted(raw) + " --format f16", "--format");
+    expect_one_line_failure("psd --input " + quoted(txt) + " --input " + quoted(txt), "--input");
+}
+
 TEST(CliBinary, SimulateWritesNpyAndRawFilesOfTheSimulatedValues) {
     const std::string spec = "'white(N=0.5) + rw(K=0.01)'";
     const Eigen::VectorXd y = allan::simulate(allan::parse_model("white(N=0.5) + rw(K=0.01)"), 0.5, 100000, 3);

@@ -6,7 +6,6 @@
 #include "series_input.hpp"
 #include "statistic_option.hpp"
 #include "tau_options.hpp"
-#include "text_format_option.hpp"
 
 #include "stream_input.hpp"
 
@@ -29,22 +28,14 @@ namespace allan::cli {
 namespace {
 
 struct DevOptions {
-    std::string input;
-    std::string column = "1";          // --column: a number or a header name
-    std::vector<std::string> columns;  // --columns: numbers or names (parse_column_choice)
-    std::string kind = "rate";
-    double tau0 = 1.0;
+    SeriesOptions series;
     std::string stat = "oadev";
     TauChoice taus;
     double ci = 0.683;
     std::vector<int> alpha;  // fixed noise type instead of identifying it: one for every τ, or one per listed τ
     bool no_bias_correction = false;
     bool json = false;
-    bool tau0_given = false, columns_given = false, kind_given = false;
     GapChoice gaps;
-    WindowOptions window;
-    io::TextFormat text_format;
-    std::string format;  // --format: text, f64, f32, npy; empty: from the extension
     bool stream = false;  // --stream: read in blocks through OnlineAllan (stream_input.hpp)
 };
 
@@ -71,13 +62,13 @@ std::map<std::int64_t, int> alpha_per_m(const DevOptions& o, const std::vector<s
 
 Curve curve_at(const DevOptions& o, Statistic stat, const Eigen::Ref<const Eigen::VectorXd>& data, const TauGrid& grid, DataKind kind,
                const IntervalOptions& intervals) {
-    return statistic_curve(stat, data, o.tau0, grid, kind, intervals, gap_options(o.gaps, kind), bias_of(o));
+    return statistic_curve(stat, data, o.series.tau0, grid, kind, intervals, gap_options(o.gaps, kind), bias_of(o));
 }
 
 // Per-τ α: one curve per distinct α (at most five), each point taken from the curve of its own α.
 Curve compute(const DevOptions& o, NamedSeries& series, const TauGrid& grid, const std::map<std::int64_t, int>& alpha_of_m,
               std::int64_t& filled) {
-    const DataKind kind = o.kind == "phase" ? DataKind::phase : DataKind::rate;
+    const DataKind kind = o.series.data_kind();
     const Statistic stat = parse_statistic(o.stat);
     if (series.mapped && fills(o.gaps, kind)) {  // a filled series is a copy
         series.values = series.mapped->values();
@@ -131,8 +122,8 @@ std::string series_label(const LoadedSeries& loaded, const std::string& name) {
 
 void print_table(const DevOptions& o, const std::vector<std::string>& names, const std::vector<Curve>& curves,
                  const std::vector<std::int64_t>& filled, const LoadedSeries& loaded, const std::vector<Resolution>& resolution) {
-    std::cout << "# allan dev: stat=" << o.stat << " kind=" << o.kind << " tau0=" << o.tau0 << " s  confidence=" << o.ci
-              << "  bias_correction=" << to_string(bias_of(o)) << "  input=" << o.input << "\n";
+    std::cout << "# allan dev: stat=" << o.stat << " kind=" << o.series.kind << " tau0=" << o.series.tau0 << " s  confidence=" << o.ci
+              << "  bias_correction=" << to_string(bias_of(o)) << "  input=" << o.series.input() << "\n";
     if (loaded.window) std::cout << "# " << window_text(*loaded.window) << "\n";
     for (std::size_t s = 0; s < curves.size(); ++s) {
         const Curve& c = curves[s];
@@ -160,8 +151,8 @@ void print_json(const DevOptions& o, const std::vector<std::string>& names, cons
                           {"skipped_taus", skipped_json(curves[s])}, {"points", points}});
     }
     nlohmann::json out = {{"stat", o.stat},
-                          {"kind", o.kind},
-                          {"tau0", o.tau0},
+                          {"kind", o.series.kind},
+                          {"tau0", o.series.tau0},
                           {"confidence", o.ci},
                           {"bias_correction", to_string(bias_of(o))},
                           {"series", series}};
@@ -173,29 +164,29 @@ void print_json(const DevOptions& o, const std::vector<std::string>& names, cons
 // --stream: the input in blocks through OnlineAllan, in bounded memory; printed as the in-memory curve is.
 void run_stream(const DevOptions& o) {
     if (parse_statistic(o.stat) != Statistic::oadev) throw invalid_argument("--stream computes oadev only, got --stat " + o.stat);
-    if (o.columns.size() > 1) throw invalid_argument("--stream reads one column (--column K)");
-    if (o.text_format.skip_rows > 0) throw invalid_argument("--stream reads the whole input: no --skip-rows");
-    if (o.window.given()) throw invalid_argument("--stream reads the whole input: no --skip or --duration");
+    if (o.series.columns.size() > 1) throw invalid_argument("--stream reads one column (--column K)");
+    if (o.series.text_format.skip_rows > 0) throw invalid_argument("--stream reads the whole input: no --skip-rows");
+    if (o.series.window.given()) throw invalid_argument("--stream reads the whole input: no --skip or --duration");
     if (o.alpha.size() > 1) throw invalid_argument("--stream takes one --alpha for every tau");
     if (o.gaps.fill != "none") throw invalid_argument("--stream keeps the strict gap rule: no --fill");
-    const DataKind kind = o.kind == "phase" ? DataKind::phase : DataKind::rate;
+    const DataKind kind = o.series.data_kind();
     const IntervalOptions intervals = o.alpha.empty() ? IntervalOptions::at(o.ci) : IntervalOptions::with_alpha(o.alpha[0], o.ci);
-    const ColumnChoice choice = parse_column_choice({o.columns.empty() ? o.column : o.columns[0]}, o.columns.empty() ? "--column" : "--columns");
+    const ColumnChoice choice = parse_column_choice(o.series.chosen_columns(), o.series.columns.empty() ? "--column" : "--columns");
     if (!choice.names.empty()) throw invalid_argument("--stream reads a column by its number (--column K), not by name");
     const int column = choice.numbers[0];
     const std::string name = std::to_string(column);
     std::vector<Curve> curves;
     try {
-        OnlineAllan online(o.tau0, kind, tau_grid(o.taus, o.tau0), OnlineAllan::default_exact_limit, intervals);
-        stream_series(o.input, column, o.format, [&](const double* v, std::size_t n) { online.push(v, n); });
+        OnlineAllan online(o.series.tau0, kind, tau_grid(o.taus, o.series.tau0), OnlineAllan::default_exact_limit, intervals);
+        stream_series(o.series.input(), column, o.series.format, [&](const double* v, std::size_t n) { online.push(v, n); });
         curves.push_back(online.curve());
     } catch (const parse_error&) {
         throw;
     } catch (const invalid_argument& e) {
-        throw invalid_argument(o.input + ", column " + name + ": " + e.what());
+        throw invalid_argument(o.series.input() + ", column " + name + ": " + e.what());
     }
     LoadedSeries loaded;
-    loaded.tau0 = o.tau0;
+    loaded.tau0 = o.series.tau0;
     std::cerr << skipped_note("dev", "column " + name, curves[0]);
     if (o.json)
         print_json(o, {name}, curves, {0}, loaded, {Resolution{}});
@@ -208,15 +199,12 @@ void run(const DevOptions& given) {
         throw invalid_argument("--ci must lie strictly between 0 and 1, got " + std::to_string(given.ci));
     check_taus(given.taus);
     if (given.stream) return run_stream(given);
-    LoadedSeries loaded = load_series({given.input, given.columns.empty() ? std::vector<std::string>{given.column} : given.columns, given.tau0,
-                                       given.tau0_given, given.columns_given, given.kind_given, given.window, given.text_format,
-                                       /*in_place=*/true},
-                                      given.format);
+    LoadedSeries loaded = load_series(given.series.request(given.series.input(), /*in_place=*/true));
     DevOptions o = given;
-    o.tau0 = loaded.tau0;
-    if (loaded.from_solution) o.kind = "rate";
-    const TauGrid grid = tau_grid(o.taus, o.tau0);
-    const std::map<std::int64_t, int> alpha_of_m = alpha_per_m(o, listed_cluster_sizes(o.taus, o.tau0));
+    o.series.tau0 = loaded.tau0;
+    if (loaded.from_solution) o.series.kind = "rate";
+    const TauGrid grid = tau_grid(o.taus, o.series.tau0);
+    const std::map<std::int64_t, int> alpha_of_m = alpha_per_m(o, listed_cluster_sizes(o.taus, o.series.tau0));
     std::vector<std::string> names;
     std::vector<Curve> curves;
     std::vector<std::int64_t> filled;
@@ -229,7 +217,7 @@ void run(const DevOptions& given) {
             curves.push_back(compute(o, s, grid, alpha_of_m, filled.back()));
             s = NamedSeries{s.name, Eigen::VectorXd(), std::nullopt};  // the series' last use: let its memory go
         } catch (const invalid_argument& e) {
-            throw invalid_argument(o.input + ", " + series_label(loaded, s.name) + ": " + e.what());
+            throw invalid_argument(o.series.input() + ", " + series_label(loaded, s.name) + ": " + e.what());
         }
     }
     for (std::size_t k = 0; k < curves.size(); ++k) std::cerr << skipped_note("dev", series_label(loaded, names[k]), curves[k]);
@@ -259,16 +247,7 @@ std::string dev_footer() {
 void add_dev_command(CLI::App& app) {
     auto o = std::make_shared<DevOptions>();
     CLI::App* dev = app.add_subcommand("dev", "Allan-family deviation of text series");
-    dev->add_option("--input", o->input, "text series (one value per line or columns; .gz accepted)")->required();
-    auto* column = dev->add_option("--column", o->column, "column to read: its number, counting from 1 (default 1), or its header name");
-    dev->add_option("--columns", o->columns, "several columns, comma-separated: numbers counting from 1 (2,3) or header names (gx,gy)")
-        ->delimiter(',')
-        ->excludes(column);
-    dev->add_option("--kind", o->kind,
-                    "rate (default: samples averaged over clusters - fractional frequency for clocks, position error for "
-                    "GNSS) or phase (Stable32's phase data x in s)")
-        ->check(CLI::IsMember({"rate", "phase"}));
-    dev->add_option("--tau0", o->tau0, "sample interval in seconds (default 1)");
+    add_series_options(*dev, o->series, {"text series (one value per line or columns; .gz accepted) or GNSS solution file"});
     add_statistic_option(*dev, o->stat, every_statistic(), "the statistic (default oadev; any case; see below)");
     add_tau_options(*dev, o->taus, "octave");
     dev->add_option("--ci", o->ci, "confidence of the interval bounds, in (0, 1) (default 0.683)");
@@ -284,14 +263,8 @@ void add_dev_command(CLI::App& app) {
                   "read the input in 1 MiB blocks in bounded memory (a text file, - for standard input, or .f64/.f32): oadev, "
                   "exact for m <= 4096, above it a strided estimate with its own EDF; missing samples follow the strict rule");
     add_gap_options(*dev, o->gaps);
-    add_window_options(*dev, o->window);
-    add_text_format_options(*dev, o->text_format);
-    add_series_format_option(*dev, o->format);
     dev->footer(dev_footer());
-    dev->callback([o, dev] {
-        o->tau0_given = dev->count("--tau0") > 0;
-        o->columns_given = dev->count("--column") + dev->count("--columns") > 0;
-        o->kind_given = dev->count("--kind") > 0;
+    dev->callback([o] {
         run(*o);
     });
 }

@@ -10,7 +10,6 @@
 #include "series_input.hpp"
 #include "statistic_option.hpp"
 #include "tau_options.hpp"
-#include "text_format_option.hpp"
 
 #include <allan/deviation.hpp>
 #include <allan/error.hpp>
@@ -36,10 +35,7 @@ namespace allan::cli {
 namespace {
 
 struct FitCommandOptions {
-    std::vector<std::string> inputs;
-    std::vector<std::string> columns;  // numbers or header names (parse_column_choice)
-    std::string kind = "rate";
-    double tau0 = 1.0;
+    SeriesOptions series;
     std::string model = "auto";
     std::string stat = "oadev";
     TauChoice taus;
@@ -47,10 +43,7 @@ struct FitCommandOptions {
     int check = 0;  // predictive-check replicas; 0: no check
     std::uint64_t seed = 1;
     bool json = false;
-    bool tau0_given = false, columns_given = false, kind_given = false;
     GapChoice gaps;
-    WindowOptions window;
-    io::TextFormat text_format;
 };
 
 struct Fitted {
@@ -110,13 +103,14 @@ void run_fit(const FitCommandOptions& o) {
     std::vector<Fitted> fits;
     std::vector<std::string> notes;  // the solutions' convergence notes
     Progress progress("allan fit");
-    for (const std::string& input : o.inputs) {
-        const LoadedSeries loaded = load_series({input, o.columns, o.tau0, o.tau0_given, o.columns_given, o.kind_given, o.window, o.text_format});
-        for (const std::string& note : loaded.notes) notes.push_back(o.inputs.size() > 1 ? input + ": " + note : note);
-        const DataKind kind = !loaded.from_solution && o.kind == "phase" ? DataKind::phase : DataKind::rate;
+    const std::vector<std::string>& inputs = o.series.inputs;
+    for (const std::string& input : inputs) {
+        const LoadedSeries loaded = load_series(o.series.request(input));
+        for (const std::string& note : loaded.notes) notes.push_back(inputs.size() > 1 ? input + ": " + note : note);
+        const DataKind kind = loaded.from_solution ? DataKind::rate : o.series.data_kind();
         const TauGrid grid = tau_grid(o.taus, loaded.tau0);  // a list in seconds takes each input's tau0
         for (const NamedSeries& s : loaded.series) {
-            const std::string name = o.inputs.size() > 1 ? input + ":" + s.name : s.name;
+            const std::string name = inputs.size() > 1 ? input + ":" + s.name : s.name;
             guard_all_taus(o.taus, stat, static_cast<std::int64_t>(s.values.size()), [&](const TauGrid& sample) {
                 statistic_curve(stat, s.values, loaded.tau0, sample, kind, IntervalOptions{}, gap_options(o.gaps, kind));
             });
@@ -194,10 +188,7 @@ void run_fit(const FitCommandOptions& o) {
 void add_fit_command(CLI::App& app) {
     auto o = std::make_shared<FitCommandOptions>();
     CLI::App* cmd = app.add_subcommand("fit", "noise model of each series: terms, coefficients and their sd");
-    cmd->add_option("--input", o->inputs, "text series or GNSS solution file; give several for repeatability")->required();
-    cmd->add_option("--columns", o->columns, "columns of a text series: numbers counting from 1 (default 1) or header names")->delimiter(',');
-    cmd->add_option("--kind", o->kind, "rate or phase")->check(CLI::IsMember({"rate", "phase"}));
-    cmd->add_option("--tau0", o->tau0, "sample interval in seconds (default 1; a solution file gives its own)");
+    add_series_options(*cmd, o->series, {"text series or GNSS solution file; give several for repeatability", /*several_inputs=*/true});
     cmd->add_option("--model", o->model, "auto, or a SPEC whose values are starting guesses");
     add_statistic_option(*cmd, o->stat, fittable_statistics(), fit_statistic_help());
     add_tau_options(*cmd, o->taus, "per-decade:10");
@@ -208,13 +199,8 @@ void add_fit_command(CLI::App& app) {
     cmd->add_option("--seed", o->seed, "seed of the bootstrap and predictive-check series (default 1)");
     cmd->add_flag("--json", o->json, "print JSON instead of a table");
     add_gap_options(*cmd, o->gaps);
-    add_window_options(*cmd, o->window);
-    add_text_format_options(*cmd, o->text_format);
     cmd->footer("Statistics (--stat, in any case):\n" + statistics_footer(fittable_statistics()) + taus_footer());
-    cmd->callback([o, cmd] {
-        o->tau0_given = cmd->count("--tau0") > 0;
-        o->columns_given = cmd->count("--columns") > 0;
-        o->kind_given = cmd->count("--kind") > 0;
+    cmd->callback([o] {
         run_fit(*o);
     });
 }

@@ -3,7 +3,6 @@
 #include "commands.hpp"
 #include "json_output.hpp"
 #include "series_input.hpp"
-#include "text_format_option.hpp"
 
 #include <allan/error.hpp>
 #include <allan/model_spec.hpp>
@@ -23,23 +22,18 @@ namespace allan::cli {
 namespace {
 
 struct PsdCommandOptions {
-    std::string input;
-    std::vector<std::string> columns;  // numbers or header names (parse_column_choice)
-    double tau0 = 1.0;
+    SeriesOptions series;
     int bins_per_decade = 10;
     std::int64_t segment = 0;
     double max_fill = 0.01;
     bool detrend = false;
     std::string model;
     bool json = false;
-    bool tau0_given = false, columns_given = false;
-    WindowOptions window;
-    io::TextFormat text_format;
 };
 
 void run_psd(const PsdCommandOptions& o) {
     if (!(o.max_fill >= 0 && o.max_fill < 1)) throw invalid_argument("--max-fill must lie in [0, 1), got " + std::to_string(o.max_fill));
-    const LoadedSeries loaded = load_series({o.input, o.columns, o.tau0, o.tau0_given, o.columns_given, false, o.window, o.text_format});
+    const LoadedSeries loaded = load_series(o.series.request(o.series.input()));
     const std::optional<Model> model = o.model.empty() ? std::nullopt : std::optional<Model>(parse_model(o.model));
     PsdOptions options;
     options.segment = o.segment;
@@ -56,7 +50,7 @@ void run_psd(const PsdCommandOptions& o) {
         try {
             p = welch_psd(s.values, loaded.tau0, options);
         } catch (const invalid_argument& e) {
-            throw invalid_argument(o.input + ", series " + s.name + ": " + e.what());
+            throw invalid_argument(o.series.input() + ", series " + s.name + ": " + e.what());
         }
         auto model_psd = [&](double f) { return psd(*model, f, loaded.tau0); };
         if (o.json) {
@@ -86,9 +80,7 @@ void run_psd(const PsdCommandOptions& o) {
 void add_psd_command(CLI::App& app) {
     auto o = std::make_shared<PsdCommandOptions>();
     CLI::App* cmd = app.add_subcommand("psd", "Welch power spectral density with frequency averaging");
-    cmd->add_option("--input", o->input, "text series (rate data) or GNSS solution file")->required();
-    cmd->add_option("--columns", o->columns, "columns of a text series: numbers counting from 1 (default 1) or header names")->delimiter(',');
-    cmd->add_option("--tau0", o->tau0, "sample interval in seconds (default 1; a solution file gives its own)");
+    add_series_options(*cmd, o->series, {"text series (rate data) or GNSS solution file", /*several_inputs=*/false, /*kind=*/false});
     cmd->add_option("--bins-per-decade", o->bins_per_decade, "frequency-averaging bins per decade (default 10)");
     cmd->add_option("--segment", o->segment, "segment length in samples (default: largest power of two <= N/4)");
     cmd->add_option("--max-fill", o->max_fill,
@@ -96,11 +88,7 @@ void add_psd_command(CLI::App& app) {
     cmd->add_flag("--detrend", o->detrend, "remove a line per segment instead of the mean");
     cmd->add_option("--model", o->model, "a model SPEC whose PSD to print beside the estimate");
     cmd->add_flag("--json", o->json, "print JSON instead of a table");
-    add_window_options(*cmd, o->window);
-    add_text_format_options(*cmd, o->text_format);
-    cmd->callback([o, cmd] {
-        o->tau0_given = cmd->count("--tau0") > 0;
-        o->columns_given = cmd->count("--columns") > 0;
+    cmd->callback([o] {
         run_psd(*o);
     });
 }

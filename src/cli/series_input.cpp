@@ -173,14 +173,55 @@ ColumnChoice parse_column_choice(const std::vector<std::string>& given, const st
     return choice;
 }
 
-void add_series_format_option(CLI::App& cmd, std::string& format) {
-    cmd.add_option("--format", format,
+std::vector<std::string> SeriesOptions::chosen_columns() const { return columns.empty() ? std::vector<std::string>{column} : columns; }
+
+bool SeriesOptions::tau0_given() const { return tau0_option && tau0_option->count() > 0; }
+
+bool SeriesOptions::columns_given() const {
+    return (column_option && column_option->count() > 0) || (columns_option && columns_option->count() > 0);
+}
+
+bool SeriesOptions::kind_given() const { return kind_option && kind_option->count() > 0; }
+
+SeriesRequest SeriesOptions::request(const std::string& input, bool in_place) const {
+    return {input, chosen_columns(), tau0, tau0_given(), columns_given(), kind_given(), window, text_format, in_place, format};
+}
+
+void add_series_options(CLI::App& cmd, SeriesOptions& o, const SeriesOptionsHelp& help) {
+    CLI::Option* input = cmd.add_option("--input", o.inputs, help.input)->required();
+    if (!help.several_inputs) input->expected(1)->multi_option_policy(CLI::MultiOptionPolicy::Throw);
+    CLI::Option* column = cmd.add_option("--column", o.column, "column to read: its number, counting from 1 (default 1), or its header name");
+    o.column_option = column;
+    o.columns_option = cmd.add_option("--columns", o.columns,
+                                      "several columns, comma-separated: numbers counting from 1 (2,3) or header names (gx,gy)")
+                           ->delimiter(',')
+                           ->excludes(column);
+    if (help.kind)
+        o.kind_option = cmd.add_option("--kind", o.kind,
+                                       "rate (default: samples averaged over clusters - fractional frequency for clocks, position "
+                                       "error for GNSS) or phase (Stable32's phase data x in s)")
+                            ->check(CLI::IsMember({"rate", "phase"}));
+    o.tau0_option = cmd.add_option("--tau0", o.tau0, help.tau0);
+    cmd.add_option("--format", o.format,
                    "how the input series is written: text, f64 or f32 (raw little-endian values) or npy (NumPy .npy, "
                    "1-D or 2-D: columns as for text); default: from the extension (.f64, .f32, .npy), else text")
         ->check(CLI::IsMember({"text", "f64", "f32", "npy"}));
+    add_window_options(cmd, o.window);
+    cmd.add_flag("--decimal-comma", o.text_format.decimal_comma,
+                 "a text series writes 1,5 for 1.5; its columns are then separated by blanks or ';'");
+    cmd.add_option("--skip-rows", o.text_format.skip_rows,
+                   "lines to ignore at the start of a text series, whatever they hold (a logger's preamble); line numbers in "
+                   "messages stay the file's")
+        ->check(CLI::Validator(
+            [](std::string& n) {
+                return !n.empty() && n.find_first_not_of("0123456789") == std::string::npos ? std::string()
+                                                                                               : "must be a whole number >= 0, got '" + n + "'";
+            },
+            "N>=0"));
 }
 
-LoadedSeries load_series(const SeriesRequest& r, const std::string& format_name) {
+LoadedSeries load_series(const SeriesRequest& r) {
+    const std::string& format_name = r.format;
     LoadedSeries out;
     const io::TimeWindow window = r.window.window();  // a bad window fails before the file is read
     const ColumnChoice choice = parse_column_choice(r.columns, "--column/--columns");

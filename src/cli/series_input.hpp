@@ -8,6 +8,7 @@
 #include <allan/io/solution.hpp>
 #include <allan/io/text_series.hpp>
 #include <allan/resolution.hpp>
+#include <allan/curve.hpp>
 
 #include <CLI/CLI.hpp>
 #include <Eigen/Core>
@@ -103,10 +104,46 @@ struct SeriesRequest {
     /// A binary file's float64 columns may be read in place (NamedSeries::mapped) rather than copied, when
     /// no window is asked for; for a command that only reads the samples.
     bool in_place = false;
+    std::string format;  ///< --format: text, f64, f32 or npy; empty: from the extension
 };
 
-/// Registers --format text|f64|f32|npy (the input series' format; default from the extension) on `cmd`.
-void add_series_format_option(CLI::App& cmd, std::string& format);
+/// The options of every command that reads a series (dev, fit, psd), registered by add_series_options:
+/// --input, --column/--columns, --kind (where the command takes phase data), --tau0, --format, --skip,
+/// --duration, --decimal-comma and --skip-rows.
+struct SeriesOptions {
+    std::vector<std::string> inputs;   ///< one, or several where the command takes several
+    std::string column = "1";          ///< --column: a number or a header name
+    std::vector<std::string> columns;  ///< --columns: numbers or names; wins over --column when given
+    std::string kind = "rate";
+    double tau0 = 1.0;
+    std::string format;
+    WindowOptions window;
+    io::TextFormat text_format;
+    /// The registered options, to tell a default from a value given (null before add_series_options).
+    const CLI::Option *tau0_option = nullptr, *column_option = nullptr, *columns_option = nullptr, *kind_option = nullptr;
+
+    /// The input of a command that takes one.
+    const std::string& input() const { return inputs.front(); }
+    /// --columns when given, else --column.
+    std::vector<std::string> chosen_columns() const;
+    DataKind data_kind() const { return kind == "phase" ? DataKind::phase : DataKind::rate; }
+    bool tau0_given() const;
+    bool columns_given() const;
+    bool kind_given() const;
+    /// What load_series reads from `input` (one of `inputs`).
+    SeriesRequest request(const std::string& input, bool in_place = false) const;
+};
+
+/// How a command shows its series options in --help.
+struct SeriesOptionsHelp {
+    std::string input;             ///< what --input reads
+    bool several_inputs = false;   ///< --input takes several files
+    bool kind = true;              ///< the command takes --kind (phase data)
+    std::string tau0 = "sample interval in seconds (default 1; a solution file gives its own)";
+};
+
+/// Registers the series options on `cmd`, filling `options` (which must outlive `cmd`'s parsing).
+void add_series_options(CLI::App& cmd, SeriesOptions& options, const SeriesOptionsHelp& help);
 
 struct LoadedSeries {
     std::vector<NamedSeries> series;
@@ -119,9 +156,9 @@ struct LoadedSeries {
 /// Throws allan::error with the file named for what cannot be read or does not fit the request, and for
 /// a window that leaves fewer than 2 samples. A solution's window applies to its epochs before gridding
 /// and before the mean reference; a text series' sample k lies at k·tau0. A .f64, .f32 or .npy file (or
-/// `format` (--format: text, f64, f32 or npy; empty: from the extension) is read as binary
-/// (binary_series.hpp); a text file is read in blocks (text_series.hpp), its whole text only when it may be
-/// a solution file. Column names and --skip-rows are for text series: refused for binary and solution files.
-LoadedSeries load_series(const SeriesRequest& request, const std::string& format = "");
+/// the request's `format`) is read as binary (binary_series.hpp); a text file is read in blocks
+/// (text_series.hpp), its whole text only when it may be a solution file. Column names and --skip-rows are
+/// for text series: refused for binary and solution files.
+LoadedSeries load_series(const SeriesRequest& request);
 
 }  // namespace allan::cli
