@@ -62,6 +62,7 @@ add_library(allan
   src/core/kalman.cpp
   src/core/model_spec.cpp
   src/core/modified_scan.cpp
+  src/core/normal_generator.cpp
   src/core/models.cpp
   src/core/noise_id.cpp
   src/core/non_negative_least_squares.cpp
@@ -74,6 +75,7 @@ add_library(allan
   src/core/term_traits.cpp
   src/core/theo.cpp
   src/core/theo1_tables.cpp
+  src/core/time_error.cpp
 )
 add_library(allan::allan ALIAS allan)
 set_target_properties(allan PROPERTIES POSITION_INDEPENDENT_CODE ON VERSION ${PROJECT_VERSION} SOVERSION ${ALLAN_SOVERSION})

@@ -1,7 +1,8 @@
 #!/bin/sh
 # What including allan costs a consumer's translation unit: for each header, a file with only that
 # #include and an empty main, compiled (-c, -O2, C++17) as a user's project would, against <Eigen/Dense> in
-# the same run. Prints the best wall time of RUNS compilations, the peak memory, and the ratio to Eigen.
+# the same run; then two files that call a kernel (what a filter's source pays to compute one curve).
+# Prints the best wall time of RUNS compilations, the peak memory, and the ratio to Eigen.
 #
 #   benchmarks/compile_cost.sh [INCLUDE_DIR [GENERATED_INCLUDE_DIR]]
 #
@@ -17,9 +18,10 @@ eigen=${EIGEN_INCLUDE:-/usr/include/eigen3}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-# best_of HEADER: "seconds peak_KB" of the fastest of $runs compilations of a file including HEADER.
+# best_of HEADER: "seconds peak_KB" of the fastest of $runs compilations of a file including HEADER
+# (or, with a second argument, of a file holding that source).
 best_of() {
-    printf '#include <%s>\nint main() {}\n' "$1" > "$work/tu.cpp"
+    if [ $# -gt 1 ]; then printf '%s\n' "$2" > "$work/tu.cpp"; else printf '#include <%s>\nint main() {}\n' "$1" > "$work/tu.cpp"; fi
     best=""
     i=0
     while [ "$i" -lt "$runs" ]; do
@@ -39,4 +41,23 @@ for h in Eigen/Dense allan/variance.hpp allan/allan.hpp allan/fit.hpp allan/kalm
          allan/psd.hpp allan/theo.hpp allan/online_allan.hpp; do
     if [ "$h" = Eigen/Dense ]; then cost=$eigen_cost; else cost=$(best_of "$h"); fi
     echo "$h $cost ${eigen_cost%% *}" | awk '{ printf "%-28s %8.2f %9.0f %8.2f\n", $1, $2, $3 / 1024, $2 / $4 }'
+done
+
+# A call of each kind: one statistic by its function, and any statistic by name (deviation.hpp).
+oadev_call='#include <allan/variance.hpp>
+#include <vector>
+int main() {
+    std::vector<double> y(1000, 1.0);
+    return static_cast<int>(allan::overlapping_avar(y, 1.0, allan::TauGrid::octave(), allan::DataKind::rate,
+                                                    allan::IntervalOptions::at(0.683)).points.size());
+}'
+by_name_call='#include <allan/deviation.hpp>
+#include <vector>
+int main() {
+    std::vector<double> y(1000, 1.0);
+    return static_cast<int>(allan::statistic_curve(allan::Statistic::oadev, y, 1.0, allan::TauGrid::octave()).points.size());
+}'
+for name in call:overlapping_avar call:statistic_curve; do
+    if [ "$name" = call:overlapping_avar ]; then cost=$(best_of "$name" "$oadev_call"); else cost=$(best_of "$name" "$by_name_call"); fi
+    echo "$name $cost ${eigen_cost%% *}" | awk '{ printf "%-28s %8.2f %9.0f %8.2f\n", $1, $2, $3 / 1024, $2 / $4 }'
 done

@@ -58,7 +58,7 @@ void BM_SimulateWhite(benchmark::State& state) {
 // Standard normal deviates, 4096 per iteration: one call at a time, fill() in one block (as the add_* terms
 // draw them), and the reference they equal bit for bit, Boost's ziggurat on a plain std::mt19937_64.
 void BM_NormalDeviates(benchmark::State& state) {
-    allan::detail::NormalGenerator normal(1);
+    allan::NormalGenerator normal(1);
     for (auto _ : state) {
         double sum = 0;
         for (int k = 0; k < 4096; ++k) sum += normal();
@@ -68,7 +68,7 @@ void BM_NormalDeviates(benchmark::State& state) {
 }
 
 void BM_NormalDeviatesFill(benchmark::State& state) {
-    allan::detail::NormalGenerator normal(1);
+    allan::NormalGenerator normal(1);
     std::vector<double> block(4096);
     for (auto _ : state) {
         normal.fill(block.data(), block.size());

@@ -9,7 +9,7 @@ allan_target_warnings(paper_fig5)
 allan_target_sanitizers(paper_fig5)
 
 add_executable(kalman_consistency kalman_consistency.cpp)
-target_link_libraries(kalman_consistency PRIVATE allan::allan Boost::headers)  # detail/normal_generator.hpp
+target_link_libraries(kalman_consistency PRIVATE allan::allan Boost::headers)  # boost/math: the chi-square bounds
 allan_target_warnings(kalman_consistency)
 allan_target_sanitizers(kalman_consistency)
 

@@ -7,9 +7,10 @@
 // average over M runs follows χ²(M)/M, one that is too optimistic lies far above it.
 // Kept in a header so that tests/kalman_test.cpp runs the same code with fewer runs.
 
-#include <allan/detail/normal_generator.hpp>
+#include <allan/error.hpp>
 #include <allan/kalman.hpp>
 #include <allan/models.hpp>
+#include <allan/normal_generator.hpp>
 #include <allan/simulate.hpp>
 
 #include <boost/math/distributions/chi_squared.hpp>
@@ -140,7 +141,7 @@ inline LinearFilter augmented_filter(double prior_sd, const StateSpaceModel& err
 inline double read_off_white_R(const Model& model, double dt, double read_off_tau) {
     const auto m = static_cast<std::int64_t>(std::llround(read_off_tau / dt));
     if (m < 1 || std::abs(static_cast<double>(m) * dt - read_off_tau) > 1e-9 * read_off_tau)
-        detail::throw_invalid_argument("kalman_consistency: the read-off tau must be a multiple of dt");
+        throw invalid_argument("kalman_consistency: the read-off tau must be a multiple of dt");
     return avar_discrete(model, m, dt) * read_off_tau / dt;
 }
 
@@ -148,9 +149,9 @@ inline double read_off_white_R(const Model& model, double dt, double read_off_ta
 /// Throws invalid_argument for a model kalman.hpp cannot export or options out of range.
 inline ConsistencyReport nees_monte_carlo(const Model& model, const ConsistencyOptions& o) {
     if (o.runs < 2 || o.epochs < 1 || !(o.prior_sd > 0))
-        detail::throw_invalid_argument("kalman_consistency: needs runs >= 2, epochs >= 1 and prior_sd > 0");
+        throw invalid_argument("kalman_consistency: needs runs >= 2, epochs >= 1 and prior_sd > 0");
     for (std::int64_t e : o.report_epochs)
-        if (e < 1 || e > o.epochs) detail::throw_invalid_argument("kalman_consistency: a report epoch is outside 1 … epochs");
+        if (e < 1 || e > o.epochs) throw invalid_argument("kalman_consistency: a report epoch is outside 1 … epochs");
     ConsistencyReport report;
     report.runs = o.runs;
     report.white_R = read_off_white_R(model, o.dt, o.read_off_tau);
@@ -163,8 +164,8 @@ inline ConsistencyReport nees_monte_carlo(const Model& model, const ConsistencyO
 
     std::vector<double> sq_a(o.report_epochs.size(), 0.0), sq_b(o.report_epochs.size(), 0.0);
     for (int r = 0; r < o.runs; ++r) {
-        const std::uint64_t run_seed = detail::split_mix64(o.seed + static_cast<std::uint64_t>(r));
-        detail::NormalGenerator truth_draw(detail::split_mix64(run_seed ^ truth_stream_salt));
+        const std::uint64_t run_seed = split_mix64(o.seed + static_cast<std::uint64_t>(r));
+        NormalGenerator truth_draw(split_mix64(run_seed ^ truth_stream_salt));
         const double truth = o.prior_sd * truth_draw();  // the prior mean is 0
         const Eigen::VectorXd z = Eigen::VectorXd::Constant(o.epochs, truth) + simulate(model, o.dt, o.epochs, run_seed);
         const std::vector<double> pa = a.run(z, Eigen::VectorXd::Zero(a.Phi.rows()));

@@ -6,7 +6,7 @@
 // chi-square band of a consistent filter.
 
 #include <allan/confidence.hpp>
-#include <allan/detail/normal_generator.hpp>
+#include <allan/normal_generator.hpp>
 #include <allan/edf.hpp>
 #include <allan/kalman.hpp>
 #include <allan/model_spec.hpp>
@@ -408,7 +408,7 @@ Eigen::MatrixXd covariance_factor(const Eigen::MatrixXd& C) {
 }
 
 Eigen::VectorXd simulate_state_space(const StateSpaceModel& s, std::int64_t count, std::uint64_t seed) {
-    allan::detail::NormalGenerator normal(seed);
+    allan::NormalGenerator normal(seed);
     const Eigen::Index n = s.size();
     const Eigen::MatrixXd start = covariance_factor(s.P0), drive = covariance_factor(s.Qd);
     auto draw = [&](const Eigen::MatrixXd& S) {

@@ -99,6 +99,16 @@ TEST(ModelsFormat, NumbersInMessagesHaveNineSignificantDigits) {
     EXPECT_EQ(allan::format_number(123456789012.0), "1.23456789e+11");
 }
 
+// format_tau: whole seconds from 1000 s on, else four significant digits.
+TEST(ModelsFormat, TausInMessagesAreWholeSecondsFromOneThousand) {
+    EXPECT_EQ(allan::format_tau(0.02), "0.02");
+    EXPECT_EQ(allan::format_tau(512), "512");
+    EXPECT_EQ(allan::format_tau(0.123456), "0.1235");
+    EXPECT_EQ(allan::format_tau(999.94), "999.9");
+    EXPECT_EQ(allan::format_tau(4000), "4000");
+    EXPECT_EQ(allan::format_tau(12589.25), "12589");
+}
+
 TEST(ModelsPsdIntegral, WhiteNoise) {
     const WhiteNoise w = WhiteNoise::from_density(3.9e-3);
     for (double tau : taus)

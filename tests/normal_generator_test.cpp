@@ -1,10 +1,10 @@
-// NormalGenerator (detail/normal_generator.hpp): its bulk fill(), operator() and uniform(), in any
+// NormalGenerator (normal_generator.hpp): its bulk fill(), operator() and uniform(), in any
 // interleaving, against the independent reference of docs/design.md §2, a plain std::mt19937_64 driving
 // boost::random::normal_distribution<double>, bit for bit; and the simulator's add_* terms, which draw in
 // blocks, against the one-draw-at-a-time loops they replaced, driven by that reference.
 
 #include <allan/detail/mt19937_64_blocks.hpp>
-#include <allan/detail/normal_generator.hpp>
+#include <allan/normal_generator.hpp>
 #include <allan/detail/simulation_terms.hpp>
 #include <allan/simd.hpp>
 #include <allan/simulate.hpp>
@@ -21,7 +21,7 @@
 
 namespace {
 
-using allan::detail::NormalGenerator;
+using allan::NormalGenerator;
 
 std::uint64_t bits_of(double x) {
     std::uint64_t b;

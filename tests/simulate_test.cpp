@@ -210,7 +210,7 @@ TEST(Simulate, NormalsAreBoostsZigguratOnMt19937_64) {
     // uniform() takes one word, 53 bits of it.
     std::mt19937_64 bits(1);
     boost::random::normal_distribution<double> ziggurat;
-    allan::detail::NormalGenerator g(1);
+    allan::NormalGenerator g(1);
     for (int k = 0; k < 10000; ++k) ASSERT_EQ(g(), ziggurat(bits)) << "draw " << k;
     EXPECT_EQ(g.uniform(), (static_cast<double>(bits() >> 11) + 0.5) * 0x1.0p-53);
     EXPECT_EQ(g(), ziggurat(bits));
@@ -223,7 +223,7 @@ TEST(Simulate, NormalsHaveTheFirstFourMomentsOfAStandardNormal) {
     // n = 4e6 draws of seed 2024: the sample mean, variance, skewness and excess kurtosis within 5 of their
     // standard errors under normality, √(1/n), √(2/n), √(6/n) and √(24/n) (Kendall & Stuart, vol. 1, §10.5).
     constexpr std::int64_t n = 4000000;
-    allan::detail::NormalGenerator g(2024);
+    allan::NormalGenerator g(2024);
     double s1 = 0, s2 = 0, s3 = 0, s4 = 0;
     for (std::int64_t k = 0; k < n; ++k) {
         const double x = g(), x2 = x * x;
@@ -243,7 +243,7 @@ TEST(Simulate, NormalsPassKolmogorovSmirnovAndTheirTailsHaveTheNormalFrequencies
     // distribution (1.949). Then the counts beyond ±3σ and ±4σ (the ziggurat's tail algorithm starts at
     // 3.44σ) and in each tail alone: binomial, within 5 standard deviations of n·p.
     constexpr std::int64_t n = 4000000;
-    allan::detail::NormalGenerator g(77);
+    allan::NormalGenerator g(77);
     std::vector<double> x(static_cast<std::size_t>(n));
     for (double& v : x) v = g();
     std::sort(x.begin(), x.end());
@@ -299,7 +299,7 @@ TEST(Simulate, FourStepInverseFftIsTheRealInverseDft) {
     // transform, and at 12 points against the DFT sum itself: max error within 1e-14 of the largest value.
     for (std::int64_t L : {std::int64_t(12), std::int64_t(120), std::int64_t(8192), std::int64_t(9000), std::int64_t(1036800)}) {
         std::vector<std::complex<double>> X(static_cast<std::size_t>(L / 2 + 1));
-        allan::detail::NormalGenerator g(static_cast<std::uint64_t>(L));
+        allan::NormalGenerator g(static_cast<std::uint64_t>(L));
         for (std::complex<double>& x : X) x = {g(), g()};
         X.front() = X.front().real(), X.back() = X.back().real();  // a real series' DC and Nyquist bins
         std::vector<double> four_step(static_cast<std::size_t>(L)), eigen(static_cast<std::size_t>(L));
@@ -333,7 +333,7 @@ TEST(Simulate, ACacheChangesNoBitWhateverTheThreadsAndLengths) {
     std::vector<Eigen::VectorXd> shared(12);
     {
         const allan::ScopedThreads three(3);
-        allan::detail::parallel_for(12, [&](std::int64_t i) {
+        allan::parallel_for(12, [&](std::int64_t i) {
             shared[static_cast<std::size_t>(i)] = allan::simulate(m, 1.0, lengths[i % 2], 100 + static_cast<std::uint64_t>(i), cache);
         });
     }

@@ -1,10 +1,12 @@
 // TauGrid: the m sequences of docs/design.md §2 and the parser of the command's --taus.
 
+#include <allan/curve.hpp>
 #include <allan/tau_grid.hpp>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 
 #include <string>
 #include <vector>
@@ -125,3 +127,33 @@ TEST(TauGrid, SkipOutOfRangeIsAFlagOfTheGrid) {
 }
 
 }  // namespace
+
+// largest_cluster_size against the term counts of the definitions (NIST SP 1065 §5.2, over N phase
+// points): the largest m whose count is at least 1, found by trying every m.
+TEST(TauGrid, LargestClusterSizeIsTheLastMWithATerm) {
+    using allan::Statistic;
+    const auto terms = [](Statistic s, std::int64_t points, std::int64_t m) -> std::int64_t {
+        switch (s) {
+            case Statistic::adev:
+            case Statistic::oadev:
+            case Statistic::totdev: return points - 2 * m;      // x_{i+2m} − 2x_{i+m} + x_i
+            case Statistic::mdev:
+            case Statistic::tdev:
+            case Statistic::mtotdev:
+            case Statistic::ttotdev: return points - 3 * m + 1;  // m-point averages three apart
+            case Statistic::hdev:
+            case Statistic::ohdev:
+            case Statistic::htotdev: return points - 3 * m;      // third differences
+            default: return 0;
+        }
+    };
+    for (Statistic s : {Statistic::adev, Statistic::oadev, Statistic::totdev, Statistic::mdev, Statistic::tdev, Statistic::mtotdev,
+                        Statistic::ttotdev, Statistic::hdev, Statistic::ohdev, Statistic::htotdev})
+        for (std::int64_t points : {3, 4, 7, 10, 11, 100, 1001}) {
+            std::int64_t last = 0;
+            for (std::int64_t m = 1; m <= points; ++m)
+                if (terms(s, points, m) >= 1) last = m;
+            EXPECT_EQ(allan::largest_cluster_size(s, points), last) << to_string(s) << ", " << points << " points";
+        }
+    EXPECT_EQ(allan::largest_cluster_size(Statistic::theo1, 1000), 0);  // its own grid
+}

@@ -16,6 +16,7 @@
 #include <allan/model_spec.hpp>
 #include <allan/models.hpp>
 #include <allan/noise_id.hpp>
+#include <allan/normal_generator.hpp>
 #include <allan/online_allan.hpp>
 #include <allan/parallel.hpp>
 #include <allan/psd.hpp>

@@ -80,6 +80,12 @@ inline Statistic parse_statistic(const std::string& text) {
     detail::throw_invalid_argument("unknown statistic '" + text + "' (expected one of " + names + ")");
 }
 
+/// The largest cluster size m with at least one term among `points` phase points (n rate samples make
+/// n + 1 points): a second difference spans 2m + 1 points (TOTDEV keeps Stable32's limit alike), a third
+/// difference 3m + 1, a modified term and an MTOT window 3m, an HTOT window 3m rate samples (3m + 1
+/// points). 0 for Thêo1, MTIE and TIE rms, whose grids have their own limits (theo.hpp, time_error.hpp).
+std::int64_t largest_cluster_size(Statistic stat, std::int64_t points);
+
 /// How the noise type α of a point was found (see noise_id.hpp).
 enum class NoiseIdMethod {
     none,      ///< not identified: intervals were not asked for

@@ -69,9 +69,6 @@ namespace detail::fit_check {
 
 std::string short_number(double x, int digits = 3);
 
-/// A τ [s] for a message: whole seconds from 1000 s on (4000, 12589), else 4 significant digits (0.02, 512).
-std::string tau_text(double tau);
-
 bool has_edf(const CurvePoint& p);
 
 /// Fraction of the points with EDF at which the model may lie outside its 95 % interval (5 % expected for

@@ -517,4 +517,8 @@ std::vector<SpectralLine> spectral_lines(const Model& model);
 /// x with 9 significant digits (e.g. "0.0153", "1.5e-09"), as the library's messages write numbers.
 std::string format_number(double x);
 
+/// A τ [s] as the library's messages write it: whole seconds from 1000 s on (4000, 12589), else 4
+/// significant digits (0.02, 512).
+std::string format_tau(double tau);
+
 }  // namespace allan

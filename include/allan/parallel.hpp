@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// How many threads the library's kernels and resampling loops may use, and the one loop they share.
+/// How many threads the library's kernels and resampling loops may use, and the one loop they share
+/// (parallel_for, also for a caller's own deterministic loops).
 ///
 /// The work is always cut into the same tasks, whatever the thread count, and partial results are
 /// combined in task order: every result is bitwise the same for 1, 2 or 64 threads. The count is a
@@ -63,8 +64,6 @@ private:
     unsigned previous_;
 };
 
-namespace detail {
-
 /// Runs body(task) for every task in [0, tasks), on up to threads() threads (no more than
 /// tasks / min_tasks_per_thread), each taking the next task from a shared counter. The first exception
 /// thrown by a task is rethrown here, after every thread has stopped. The caller must make each task's
@@ -73,7 +72,7 @@ template <class Body>
 void parallel_for(std::int64_t tasks, Body&& body, std::int64_t min_tasks_per_thread = 1) {
     if (tasks <= 0) return;
     const std::int64_t by_work = std::max<std::int64_t>(1, tasks / std::max<std::int64_t>(1, min_tasks_per_thread));
-    const auto workers = inside_parallel_task() ? 1 : std::min<std::int64_t>(threads(), by_work);
+    const auto workers = detail::inside_parallel_task() ? 1 : std::min<std::int64_t>(threads(), by_work);
     if (workers <= 1) {
         for (std::int64_t t = 0; t < tasks; ++t) body(t);
         return;
@@ -82,7 +81,7 @@ void parallel_for(std::int64_t tasks, Body&& body, std::int64_t min_tasks_per_th
     std::exception_ptr failure;
     std::mutex failure_mutex;
     auto work = [&] {
-        inside_parallel_task() = true;
+        detail::inside_parallel_task() = true;
         for (std::int64_t t = next.fetch_add(1); t < tasks; t = next.fetch_add(1)) {
             try {
                 body(t);
@@ -92,7 +91,7 @@ void parallel_for(std::int64_t tasks, Body&& body, std::int64_t min_tasks_per_th
                 next.store(tasks);  // the other threads stop at their next task
             }
         }
-        inside_parallel_task() = false;
+        detail::inside_parallel_task() = false;
     };
     std::vector<std::thread> pool;
     pool.reserve(static_cast<std::size_t>(workers - 1));
@@ -101,7 +100,5 @@ void parallel_for(std::int64_t tasks, Body&& body, std::int64_t min_tasks_per_th
     for (std::thread& t : pool) t.join();
     if (failure) std::rethrow_exception(failure);
 }
-
-}  // namespace detail
 
 }  // namespace allan

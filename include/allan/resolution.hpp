@@ -183,7 +183,7 @@ Resolution detect_resolution(const Eigen::DenseBase<Derived>& x) {
     constexpr Eigen::Index slice = Eigen::Index(1) << 16;
     const Eigen::Index slices = (x.size() + slice - 1) / slice;
     std::vector<dr::Moments> part(static_cast<std::size_t>(slices));
-    detail::parallel_for(slices, [&](std::int64_t k) {
+    parallel_for(slices, [&](std::int64_t k) {
         part[static_cast<std::size_t>(k)] = dr::moments(x, k * slice, std::min(x.size(), (k + 1) * slice));
     }, 4);
     dr::Moments all;

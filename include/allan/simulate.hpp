@@ -16,7 +16,7 @@
 ///   sine       y_k = A·sin(2πf0τ0k + φ), φ uniform from the stream
 ///   gm2        exact discrete state space of (x, x'): s_k = Φ·s_{k−1} + L·(n, n'), Φ = e^{F·τ0}, L·Lᵀ = Qd
 ///              (Cholesky), stationary start x_0 = σ·n, x'_0 = ω₀σ·n'; y_k = x_k
-/// n_k are standard normal deviates (detail/normal_generator.hpp).
+/// n_k are standard normal deviates (normal_generator.hpp).
 
 #include <allan/detail/math_constants.hpp>
 #include <allan/error.hpp>

@@ -37,13 +37,12 @@ namespace allan {
 
 namespace detail {
 
-template <class Scalar, class Derived>
-BasicCurve<Scalar> time_error_curve(Statistic stat, const Eigen::DenseBase<Derived>& data, double tau0, const TauGrid& grid,
-                                    DataKind kind, const GapOptions& gaps) {
+/// MTIE or TIE rms from the phase series `s` (strict gap rule). Instantiated for float and double in
+/// liballan (time_error.cpp); other scalars here.
+template <class Scalar>
+BasicCurve<Scalar> time_error_curve_of_phase(Statistic stat, const PhaseSeries<typename ScalarTraits<Scalar>::accumulator>& s,
+                                             double tau0, const TauGrid& grid, DataKind kind) {
     using Acc = typename ScalarTraits<Scalar>::accumulator;
-    if (gaps.policy == GapPolicy::tolerant && !(gaps.min_valid > 0 && gaps.min_valid <= 1))
-        throw_invalid_argument("min_valid must lie in (0, 1], got " + std::to_string(gaps.min_valid));
-    const PhaseSeries<Acc> s = make_phase_series<Acc>(data, tau0, kind, GapOptions::strict());
     const std::int64_t nx = s.points();
     const char* name = to_string(stat);
     BasicCurve<Scalar> curve = start_curve<Scalar>(stat, kind, tau0, s, GapPolicy::strict, 1.0, 0.0, BiasCorrection::none);
@@ -78,6 +77,21 @@ BasicCurve<Scalar> time_error_curve(Statistic stat, const Eigen::DenseBase<Deriv
     if (curve.points.empty())
         throw_invalid_argument("no cluster size of the grid '" + grid.to_string() + "' has a valid " + name + " term");
     return curve;
+}
+
+extern template BasicCurve<float> time_error_curve_of_phase<float>(Statistic, const PhaseSeries<double>&, double, const TauGrid&,
+                                                                   DataKind);
+extern template BasicCurve<double> time_error_curve_of_phase<double>(Statistic, const PhaseSeries<double>&, double, const TauGrid&,
+                                                                     DataKind);
+
+template <class Scalar, class Derived>
+BasicCurve<Scalar> time_error_curve(Statistic stat, const Eigen::DenseBase<Derived>& data, double tau0, const TauGrid& grid,
+                                    DataKind kind, const GapOptions& gaps) {
+    using Acc = typename ScalarTraits<Scalar>::accumulator;
+    if (gaps.policy == GapPolicy::tolerant && !(gaps.min_valid > 0 && gaps.min_valid <= 1))
+        throw_invalid_argument("min_valid must lie in (0, 1], got " + std::to_string(gaps.min_valid));
+    const PhaseSeries<Acc> s = make_phase_series<Acc>(data, tau0, kind, GapOptions::strict());
+    return time_error_curve_of_phase<Scalar>(stat, s, tau0, grid, kind);
 }
 
 }  // namespace detail

@@ -21,7 +21,7 @@ std::string verdict_text(const FitVerdict& v) {
     }
     if (std::isfinite(v.worst_ratio)) {
         std::snprintf(line, sizeof line, ", worst model/data %.3g at tau = ", v.worst_ratio);
-        text += line + detail::fit_check::tau_text(v.worst_tau) + " s";  // as the warning writes τ
+        text += line + format_tau(v.worst_tau) + " s";  // as the warning writes τ
     }
     std::snprintf(line, sizeof line, ", %d of %d points outside the 95 %% interval", v.outside, judged);
     return text + line;

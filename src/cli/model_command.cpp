@@ -161,7 +161,7 @@ void run_simulate(const SimulateOptions& o) {
         for (Eigen::Index at = 0, w = 0; at < y.size(); at += block * wave, ++w) {
             const std::int64_t blocks = std::min<std::int64_t>(wave, (y.size() - at + block - 1) / block);
             std::vector<std::string>& wave_chunks = chunks[w % 2];  // the other buffer may be being written
-            allan::detail::parallel_for(blocks, [&](std::int64_t b) {
+            allan::parallel_for(blocks, [&](std::int64_t b) {
                 const Eigen::Index first = at + b * block, last = std::min(y.size(), first + block);
                 std::string& chunk = wave_chunks[static_cast<std::size_t>(b)];
                 if (format == io::SeriesFormat::text) {

@@ -102,7 +102,7 @@ std::string duration_text(double seconds) {
 
 void guard_all_taus(const TauChoice& choice, Statistic stat, std::int64_t samples, const std::function<void(const TauGrid&)>& run) {
     if (choice.force || choice.text != "all") return;  // TauGrid::parse takes exactly "all" for the grid
-    std::int64_t largest = detail::max_cluster_size(stat, samples + 1);
+    std::int64_t largest = largest_cluster_size(stat, samples + 1);
     if (largest <= 0) largest = samples / 2;  // Thêo1, MTIE, TIE rms: about half the record
     const Growth g = growth_of(stat);
     const double n = static_cast<double>(samples);

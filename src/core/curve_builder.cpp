@@ -2,9 +2,9 @@
 
 #include <allan/detail/curve_builder.hpp>
 
-namespace allan::detail {
+namespace allan {
 
-std::int64_t max_cluster_size(Statistic stat, std::int64_t points) {
+std::int64_t largest_cluster_size(Statistic stat, std::int64_t points) {
     switch (stat) {
         case Statistic::adev:
         case Statistic::oadev:
@@ -16,9 +16,11 @@ std::int64_t max_cluster_size(Statistic stat, std::int64_t points) {
         case Statistic::hdev:
         case Statistic::ohdev:
         case Statistic::htotdev: return (points - 1) / 3;
-        default: return 0;  // the statistics of other headers: placeholder until they land
+        default: return 0;  // Thêo1, MTIE, TIE rms: their own grids
     }
 }
+
+namespace detail {
 
 bool hadamard_family(Statistic stat) {
     return stat == Statistic::hdev || stat == Statistic::ohdev || stat == Statistic::htotdev;
@@ -61,4 +63,12 @@ double squared_terms(Statistic stat, std::int64_t n, std::int64_t m) {
     return static_cast<double>(n) * (window ? 6.0 * static_cast<double>(m) : 1.0);
 }
 
-}  // namespace allan::detail
+// The curve kernels for the two scalars the library is used with, compiled once here (extern in the header).
+template BasicCurve<float> curve_of_phase<float>(Statistic, const PhaseSeries<double>&, const Lag1WhileSumming<double>&, double,
+                                                 const TauGrid&, DataKind, const IntervalOptions&, const GapOptions&, BiasCorrection);
+template BasicCurve<double> curve_of_phase<double>(Statistic, const PhaseSeries<double>&, const Lag1WhileSumming<double>&, double,
+                                                   const TauGrid&, DataKind, const IntervalOptions&, const GapOptions&, BiasCorrection);
+
+}  // namespace detail
+
+}  // namespace allan

@@ -644,7 +644,7 @@ FitResult fit_auto(const Curve& curve, const FitOptions& options) {
             std::exception_ptr failure;
         };
         std::vector<Tried> tried(std::size(types));
-        detail::parallel_for(static_cast<std::int64_t>(tried.size()), [&](std::int64_t j) {
+        parallel_for(static_cast<std::int64_t>(tried.size()), [&](std::int64_t j) {
             Tried& t = tried[static_cast<std::size_t>(j)];
             try {
                 const std::string name = types[static_cast<std::size_t>(j)];

@@ -1,6 +1,7 @@
 // Definitions of <allan/fit_check.hpp>.
 
 #include <allan/fit_check.hpp>
+#include <allan/models.hpp>
 
 #include <boost/math/special_functions/digamma.hpp>
 #include <boost/math/special_functions/trigamma.hpp>
@@ -29,11 +30,6 @@ std::string short_number(double x, int digits) {
     os.precision(digits);
     os << x;
     return os.str();
-}
-
-std::string tau_text(double tau) {
-    if (tau >= 1000 && tau < 1e9) return short_number(std::round(tau), 10);
-    return short_number(tau, 4);
 }
 
 bool has_edf(const CurvePoint& p) { return std::isfinite(p.edf) && p.edf > 0; }
@@ -94,8 +90,8 @@ FitVerdict judge_fit(const Curve& curve, const std::vector<double>& model_avar, 
     const bool too_far = v.outside > 0 && worst_factor > fc::max_factor;
     v.acceptable = !too_many && !too_far;
     if (!v.acceptable) {
-        std::string where = fc::tau_text(outside_tau_min);
-        if (outside_tau_max > outside_tau_min) where += "..." + fc::tau_text(outside_tau_max);
+        std::string where = format_tau(outside_tau_min);
+        if (outside_tau_max > outside_tau_min) where += "..." + format_tau(outside_tau_max);
         v.warning = "model outside the data's 95 % interval at tau = " + where + " s (" + std::to_string(v.outside) +
                     " of " + std::to_string(with_edf) + " points), up to " + fc::short_number(worst_factor, 3) + "x " +
                     (outside_worst >= 1 ? "above" : "below");
@@ -147,7 +143,7 @@ PredictiveCheck predictive_check(const Curve& curve, const Model& model, int rep
     std::mutex progress_mutex;
     int done = 0;
     SimulationCache cache;  // the flicker's transfer function and FFT plans, made once for all replicas
-    detail::parallel_for(replicas, [&](std::int64_t b) {
+    parallel_for(replicas, [&](std::int64_t b) {
         const Eigen::VectorXd y = simulate(model, curve.tau0, count, seed + static_cast<std::uint64_t>(b), cache);
         Curve c;
         try {

@@ -3,6 +3,7 @@
 #include <allan/models.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <sstream>
 #include <type_traits>
@@ -497,5 +498,13 @@ std::vector<SpectralLine> spectral_lines(const Model& model) {
 }
 
 std::string format_number(double x) { return detail::models::number(x); }
+
+std::string format_tau(double tau) {
+    std::ostringstream os;
+    const bool whole_seconds = tau >= 1000 && tau < 1e9;
+    os.precision(whole_seconds ? 10 : 4);
+    os << (whole_seconds ? std::round(tau) : tau);
+    return os.str();
+}
 
 }  // namespace allan

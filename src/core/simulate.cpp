@@ -190,7 +190,7 @@ Eigen::VectorXd simulate(const Model& model, double tau0, std::int64_t count, st
                                            std::to_string(count));
     Eigen::VectorXd y = Eigen::VectorXd::Zero(count);
     for (std::size_t i = 0; i < model.terms.size(); ++i)
-        detail::add_term(y, model.terms[i], tau0, detail::split_mix64(seed + 0x9e3779b97f4a7c15ULL * (i + 1)), cache);
+        detail::add_term(y, model.terms[i], tau0, split_mix64(seed + 0x9e3779b97f4a7c15ULL * (i + 1)), cache);
     return y;
 }
 

@@ -27,4 +27,14 @@ int theo_br_alpha(double ratio) {
     return detail::theo_br_alpha(ratio);
 }
 
+namespace detail {
+
+// The Thêo kernels for the two scalars the library is used with, compiled once here (extern in the header).
+template BasicCurve<float> theo_curve_of_phase<float>(TheoKind, const PhaseSeries<double>&, double, const TauGrid&, DataKind,
+                                                      const IntervalOptions&, BiasCorrection);
+template BasicCurve<double> theo_curve_of_phase<double>(TheoKind, const PhaseSeries<double>&, double, const TauGrid&, DataKind,
+                                                        const IntervalOptions&, BiasCorrection);
+
+}  // namespace detail
+
 }  // namespace allan

@@ -313,7 +313,7 @@ BinarySeries convert_columns(std::string_view bytes, const char* mapped, const L
     const auto tasks = static_cast<std::int64_t>(columns.size()) * chunks;
     std::vector<char> ok(static_cast<std::size_t>(tasks), 1);
     const bool single = l.cols == 1 || (l.fortran && columns.size() == 1);  // pages of one column only
-    allan::detail::parallel_for(tasks, [&](std::int64_t t) {
+    allan::parallel_for(tasks, [&](std::int64_t t) {
         const std::int64_t j = t / chunks, first = (t % chunks) * kChunkRows, last = std::min(l.rows, first + kChunkRows);
         const std::int64_t col = columns[static_cast<std::size_t>(j)] - 1;
         double* to = out.values[static_cast<std::size_t>(j)].data();
@@ -450,7 +450,7 @@ std::optional<std::vector<MappedColumn>> map_binary_columns(const std::string& p
     const std::int64_t chunks = (l.rows + kChunkRows - 1) / kChunkRows;
     std::vector<char> ok(static_cast<std::size_t>(static_cast<std::int64_t>(columns.size()) * chunks), 1);
     const double largest = largest_series_value();
-    allan::detail::parallel_for(static_cast<std::int64_t>(ok.size()), [&](std::int64_t t) {
+    allan::parallel_for(static_cast<std::int64_t>(ok.size()), [&](std::int64_t t) {
         const double* v = out[static_cast<std::size_t>(t / chunks)].data_;
         const std::int64_t first = (t % chunks) * kChunkRows, last = std::min(l.rows, first + kChunkRows);
         bool good = true;

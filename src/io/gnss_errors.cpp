@@ -133,7 +133,7 @@ UniformGrid make_uniform_grid(const SolutionFile& file, double tolerance) {
     const std::int64_t chunks = chunk_count(ep.size());
     std::vector<std::vector<std::pair<long long, std::int64_t>>> chunk_counts(static_cast<std::size_t>(chunks));
     std::vector<char> chunk_bad(static_cast<std::size_t>(chunks), 0);
-    allan::detail::parallel_for(chunks, [&](std::int64_t k) {
+    allan::parallel_for(chunks, [&](std::int64_t k) {
         auto [begin, end] = chunk_range(k, ep.size());
         auto& counts = chunk_counts[static_cast<std::size_t>(k)];
         for (std::size_t i = std::max<std::size_t>(begin, 1); i < end; ++i) {
@@ -158,7 +158,7 @@ UniformGrid make_uniform_grid(const SolutionFile& file, double tolerance) {
     g.tau0 = static_cast<double>(modal->first) * 1e-6;
     g.t0 = ep.front().time;
     g.slot.resize(ep.size());
-    allan::detail::parallel_for(chunks, [&](std::int64_t k) {
+    allan::parallel_for(chunks, [&](std::int64_t k) {
         auto [begin, end] = chunk_range(k, ep.size());
         for (std::size_t i = begin; i < end; ++i) {
             const double at = (ep[i].time - g.t0) / g.tau0;
@@ -213,7 +213,7 @@ ErrorSeries gnss_errors(const SolutionFile& file, const ReferenceChoice& referen
                                               : position(epoch_at(0));
     std::vector<std::array<double, 3>> offsets(kept_epochs.size());
     const std::int64_t chunks = chunk_count(kept_epochs.size());
-    allan::detail::parallel_for(chunks, [&](std::int64_t k) {
+    allan::parallel_for(chunks, [&](std::int64_t k) {
         auto [begin, end] = chunk_range(k, kept_epochs.size());
         for (std::size_t j = begin; j < end; ++j) {
             const SolutionEpoch& e = epoch_at(j);
@@ -260,7 +260,7 @@ ErrorSeries gnss_errors(const SolutionFile& file, const ReferenceChoice& referen
             reference_offset = {x.x - anchor[0], x.y - anchor[1], x.z - anchor[2]};
         }
     }
-    allan::detail::parallel_for(chunks, [&](std::int64_t k) {
+    allan::parallel_for(chunks, [&](std::int64_t k) {
         auto [begin, end] = chunk_range(k, kept_epochs.size());
         for (std::size_t j = begin; j < end; ++j) {
             const std::array<double, 3> d = {offsets[j][0] - reference_offset[0], offsets[j][1] - reference_offset[1],
@@ -359,7 +359,7 @@ ErrorStatistics error_statistics(const ErrorSeries& errors) {
     std::vector<double> horizontal;
     double sum2 = 0;
     // Four independent serial passes, one task each: the axes, and the horizontal errors.
-    allan::detail::parallel_for(4, [&](std::int64_t task) {
+    allan::parallel_for(4, [&](std::int64_t task) {
         if (task < 3) {
             const Eigen::VectorXd* axis[] = {&errors.e, &errors.n, &errors.u};
             AxisStatistics* into[] = {&s.e, &s.n, &s.u};

@@ -509,7 +509,7 @@ std::optional<SolutionFile> parse_in_chunks(const std::string& text, const std::
             bounds.push_back(eol == std::string::npos ? text.size() : eol + 1);
         }
         std::vector<Chunk> chunks(bounds.size() - 1);
-        allan::detail::parallel_for(static_cast<std::int64_t>(chunks.size()), [&](std::int64_t k) {
+        allan::parallel_for(static_cast<std::int64_t>(chunks.size()), [&](std::int64_t k) {
             Chunk& c = chunks[static_cast<std::size_t>(k)];
             const std::string_view piece(text.data() + bounds[static_cast<std::size_t>(k)],
                                          bounds[static_cast<std::size_t>(k) + 1] - bounds[static_cast<std::size_t>(k)]);

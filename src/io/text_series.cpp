@@ -428,7 +428,7 @@ public:
             for (; count < kWave && from < text.size(); ++count)
                 from = ends[count] = std::min(text.size(), cut_after(text, std::min(text.size(), from + kBlockBytes), final));
             const bool scan_only = error_line_ > 0 || pending_head_.has_value();
-            allan::detail::parallel_for(static_cast<std::int64_t>(count), [&](std::int64_t b) {
+            allan::parallel_for(static_cast<std::int64_t>(count), [&](std::int64_t b) {
                 const std::size_t begin = b == 0 ? at : ends[b - 1];
                 const auto i = static_cast<std::size_t>(b);
                 parse_block(text.substr(begin, ends[i] - begin), layout_, scan_only, blocks_[i]);

@@ -28,11 +28,6 @@
 
 namespace allan::detail {
 
-/// The largest m with at least one term: a second difference spans 2m + 1 phase points (TOTDEV keeps
-/// Stable32's limit alike), a third difference 3m + 1, a modified term and an MTOT window 3m, an HTOT
-/// window 3m rate samples (3m + 1 points).
-std::int64_t max_cluster_size(Statistic stat, std::int64_t points);
-
 /// Third differences (normalised by 6τ², noise identified with up to 3 differences).
 bool hadamard_family(Statistic stat);
 
@@ -70,36 +65,22 @@ std::int64_t edf_points(Statistic stat, const PhaseSeries<Acc>& s, const TermSum
     return std::max(t.covered + 1, one_term);
 }
 
-/// The curve of `stat`. `bias` (TOTDEV, HTOTDEV; recorded for MTOT/TTOT too): BiasCorrection::stable32
-/// divides each point's variance by Stable32's factor for its noise type α, which is then identified (or
-/// taken as given) even when intervals are off; the interval is that of the corrected value.
-/// MTOT, TTOT and HTOT use a window only when none of its samples is missing, under either gap policy:
-/// the tolerant rule's cluster means do not carry over to a detrended, reflected window.
-template <class Scalar, class Derived>
-BasicCurve<Scalar> statistic_curve(Statistic stat, const Eigen::DenseBase<Derived>& data, double tau0,
-                                   const TauGrid& grid, DataKind kind, const IntervalOptions& intervals,
-                                   const GapOptions& gaps = GapOptions::strict(),
-                                   BiasCorrection bias = BiasCorrection::stable32) {
+/// The curve of `stat` from its phase series `s` (statistic_curve's work once the series is made, for any
+/// input type), with the lag-1 sums `early_lag1` summed while the phase was written. Instantiated for float and double in liballan (curve_builder.cpp); other scalars here.
+template <class Scalar>
+BasicCurve<Scalar> curve_of_phase(Statistic stat, const PhaseSeries<typename ScalarTraits<Scalar>::accumulator>& s,
+                                  const Lag1WhileSumming<typename ScalarTraits<Scalar>::accumulator>& early_lag1, double tau0,
+                                  const TauGrid& grid, DataKind kind, const IntervalOptions& intervals, const GapOptions& gaps,
+                                  BiasCorrection bias) {
     using Acc = typename ScalarTraits<Scalar>::accumulator;
-    if (intervals.compute && !(intervals.confidence > 0 && intervals.confidence < 1))
-        throw_invalid_argument("the confidence must lie in (0, 1), got " + std::to_string(intervals.confidence));
-    if (intervals.compute && intervals.alpha_given && (intervals.alpha < -2 || intervals.alpha > 2))
-        throw_invalid_argument("alpha must be one of 2, 1, 0, -1, -2, got " + std::to_string(intervals.alpha));
     const bool corrects = bias == BiasCorrection::stable32 && (stat == Statistic::totdev || stat == Statistic::htotdev);
     const bool identifies = (intervals.compute || corrects) && !intervals.alpha_given;
-    // The lag-1 sums of the grid's power-of-two m computed as the phase is written (rate data; a listed
-    // grid is left to the later pass, so that its errors come after the data's).
-    std::vector<std::int64_t> early_ms;
-    if (identifies && kind == DataKind::rate && !grid.is_explicit() && data.size() >= 2)
-        early_ms = grid.cluster_sizes(max_cluster_size(stat, data.size() + 1));
-    Lag1WhileSumming<Acc> early_lag1(early_ms, lag1_min_points);
-    const PhaseSeries<Acc> s = make_phase_series<Acc>(data, tau0, kind, gaps, early_ms.empty() ? nullptr : &early_lag1);
 
     BasicCurve<Scalar> curve = start_curve<Scalar>(
         stat, kind, tau0, s, kind == DataKind::rate && !windowed_total(stat) ? gaps.policy : GapPolicy::strict,
         gaps.min_valid, intervals.compute ? intervals.confidence : 0.0, total_family(stat) ? bias : BiasCorrection::none);
 
-    const std::vector<std::int64_t> ms = grid.cluster_sizes(max_cluster_size(stat, s.points()));
+    const std::vector<std::int64_t> ms = grid.cluster_sizes(largest_cluster_size(stat, s.points()));
     // What each statistic needs beyond the phase series, built once for all m.
     const bool all_at_once = !s.has_gaps() && (stat == Statistic::oadev || stat == Statistic::ohdev);
     const std::vector<TermSum<Acc>> overlapping =
@@ -141,7 +122,7 @@ BasicCurve<Scalar> statistic_curve(Statistic stat, const Eigen::DenseBase<Derive
         }
         // Skipping, an m beyond the statistic's limit is out of range too: TOTDEV's reflected terms reach
         // past (N_x − 1)/2, where its EDF is undefined.
-        if (t.n == 0 || (grid.skips_out_of_range() && m > max_cluster_size(stat, s.points()))) {
+        if (t.n == 0 || (grid.skips_out_of_range() && m > largest_cluster_size(stat, s.points()))) {
             if (grid.is_explicit() && grid.skips_out_of_range()) curve.skipped.push_back(m);
             if (grid.is_explicit() && !grid.skips_out_of_range())
                 throw_invalid_argument("cluster size m = " + std::to_string(m) + " has no valid " + to_string(stat) +
@@ -201,6 +182,40 @@ BasicCurve<Scalar> statistic_curve(Statistic stat, const Eigen::DenseBase<Derive
         }, 64);
     }
     return curve;
+}
+
+extern template BasicCurve<float> curve_of_phase<float>(Statistic, const PhaseSeries<double>&, const Lag1WhileSumming<double>&, double,
+                                                        const TauGrid&, DataKind, const IntervalOptions&, const GapOptions&,
+                                                        BiasCorrection);
+extern template BasicCurve<double> curve_of_phase<double>(Statistic, const PhaseSeries<double>&, const Lag1WhileSumming<double>&, double,
+                                                          const TauGrid&, DataKind, const IntervalOptions&, const GapOptions&,
+                                                          BiasCorrection);
+
+/// The curve of `stat`. `bias` (TOTDEV, HTOTDEV; recorded for MTOT/TTOT too): BiasCorrection::stable32
+/// divides each point's variance by Stable32's factor for its noise type α, which is then identified (or
+/// taken as given) even when intervals are off; the interval is that of the corrected value.
+/// MTOT, TTOT and HTOT use a window only when none of its samples is missing, under either gap policy:
+/// the tolerant rule's cluster means do not carry over to a detrended, reflected window.
+template <class Scalar, class Derived>
+BasicCurve<Scalar> statistic_curve(Statistic stat, const Eigen::DenseBase<Derived>& data, double tau0,
+                                   const TauGrid& grid, DataKind kind, const IntervalOptions& intervals,
+                                   const GapOptions& gaps = GapOptions::strict(),
+                                   BiasCorrection bias = BiasCorrection::stable32) {
+    using Acc = typename ScalarTraits<Scalar>::accumulator;
+    if (intervals.compute && !(intervals.confidence > 0 && intervals.confidence < 1))
+        throw_invalid_argument("the confidence must lie in (0, 1), got " + std::to_string(intervals.confidence));
+    if (intervals.compute && intervals.alpha_given && (intervals.alpha < -2 || intervals.alpha > 2))
+        throw_invalid_argument("alpha must be one of 2, 1, 0, -1, -2, got " + std::to_string(intervals.alpha));
+    const bool corrects = bias == BiasCorrection::stable32 && (stat == Statistic::totdev || stat == Statistic::htotdev);
+    const bool identifies = (intervals.compute || corrects) && !intervals.alpha_given;
+    // The lag-1 sums of the grid's power-of-two m computed as the phase is written (rate data; a listed
+    // grid is left to the later pass, so that its errors come after the data's).
+    std::vector<std::int64_t> early_ms;
+    if (identifies && kind == DataKind::rate && !grid.is_explicit() && data.size() >= 2)
+        early_ms = grid.cluster_sizes(largest_cluster_size(stat, data.size() + 1));
+    Lag1WhileSumming<Acc> early_lag1(early_ms, lag1_min_points);
+    const PhaseSeries<Acc> s = make_phase_series<Acc>(data, tau0, kind, gaps, early_ms.empty() ? nullptr : &early_lag1);
+    return curve_of_phase<Scalar>(stat, s, early_lag1, tau0, grid, kind, intervals, gaps, bias);
 }
 
 }  // namespace allan::detail

@@ -5,7 +5,7 @@
 /// simulator reach in here.
 
 #include <allan/detail/math_constants.hpp>
-#include <allan/detail/normal_generator.hpp>
+#include <allan/normal_generator.hpp>
 #include <allan/models.hpp>
 #include <allan/simulate.hpp>
 

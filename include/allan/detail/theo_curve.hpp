@@ -85,19 +85,13 @@ double theo_br_ratio(const PhaseSeries<Acc>& s, const std::vector<Theo1Terms>& t
     return total / static_cast<double>(used);
 }
 
-template <class Scalar, class Derived>
-BasicCurve<Scalar> theo_curve(TheoKind which, const Eigen::DenseBase<Derived>& data, double tau0, const TauGrid& grid,
-                              DataKind kind, const IntervalOptions& intervals, const GapOptions& gaps,
-                              BiasCorrection bias) {
+/// The curve of Thêo1, ThêoBR or ThêoH from its phase series `s` (strict gap rule), once theo_curve has
+/// checked the options. Instantiated for float and double in liballan (theo.cpp); other scalars here.
+template <class Scalar>
+BasicCurve<Scalar> theo_curve_of_phase(TheoKind which, const PhaseSeries<typename ScalarTraits<Scalar>::accumulator>& s,
+                                       double tau0, const TauGrid& grid, DataKind kind, const IntervalOptions& intervals,
+                                       BiasCorrection bias) {
     using Acc = typename ScalarTraits<Scalar>::accumulator;
-    if (intervals.compute && !(intervals.confidence > 0 && intervals.confidence < 1))
-        throw_invalid_argument("the confidence must lie in (0, 1), got " + std::to_string(intervals.confidence));
-    if (intervals.alpha_given && (intervals.alpha < -2 || intervals.alpha > 2))
-        throw_invalid_argument("alpha must be one of 2, 1, 0, -1, -2, got " + std::to_string(intervals.alpha));
-    // Strict gap rule always (theo.hpp): a term is used only if every sample it touches is valid.
-    if (gaps.policy == GapPolicy::tolerant && !(gaps.min_valid > 0 && gaps.min_valid <= 1))
-        throw_invalid_argument("min_valid must lie in (0, 1], got " + std::to_string(gaps.min_valid));
-    const PhaseSeries<Acc> s = make_phase_series<Acc>(data, tau0, kind, GapOptions::strict());
     const std::int64_t nx = s.points();
     const std::string name = theo_name(which);
     if (which != TheoKind::theo1 && theo_br_pairs(nx) < 1)
@@ -151,7 +145,8 @@ BasicCurve<Scalar> theo_curve(TheoKind which, const Eigen::DenseBase<Derived>& d
     if (!allan_m.empty()) {
         const TauGrid allan_grid = TauGrid::explicit_list(allan_m).skip_out_of_range();
         BasicCurve<Scalar> allan =
-            statistic_curve<Scalar>(Statistic::oadev, data, tau0, allan_grid, kind, intervals, GapOptions::strict());
+            curve_of_phase<Scalar>(Statistic::oadev, s, Lag1WhileSumming<Acc>({}, lag1_min_points), tau0, allan_grid, kind, intervals,
+                                   GapOptions::strict(), BiasCorrection::stable32);
         for (std::int64_t m : allan.skipped) refuse_cluster_size(grid, curve, m, "no valid AVAR term (every one touches a gap)");
         curve.points = allan.points;
     }
@@ -210,6 +205,27 @@ BasicCurve<Scalar> theo_curve(TheoKind which, const Eigen::DenseBase<Derived>& d
         throw_invalid_argument("no cluster size of the grid '" + grid.to_string() + "' has a valid " + name + " term in " +
                                std::to_string(s.samples) + " " + to_string(kind) + " samples");
     return curve;
+}
+
+extern template BasicCurve<float> theo_curve_of_phase<float>(TheoKind, const PhaseSeries<double>&, double, const TauGrid&, DataKind,
+                                                             const IntervalOptions&, BiasCorrection);
+extern template BasicCurve<double> theo_curve_of_phase<double>(TheoKind, const PhaseSeries<double>&, double, const TauGrid&, DataKind,
+                                                               const IntervalOptions&, BiasCorrection);
+
+template <class Scalar, class Derived>
+BasicCurve<Scalar> theo_curve(TheoKind which, const Eigen::DenseBase<Derived>& data, double tau0, const TauGrid& grid,
+                              DataKind kind, const IntervalOptions& intervals, const GapOptions& gaps,
+                              BiasCorrection bias) {
+    using Acc = typename ScalarTraits<Scalar>::accumulator;
+    if (intervals.compute && !(intervals.confidence > 0 && intervals.confidence < 1))
+        throw_invalid_argument("the confidence must lie in (0, 1), got " + std::to_string(intervals.confidence));
+    if (intervals.alpha_given && (intervals.alpha < -2 || intervals.alpha > 2))
+        throw_invalid_argument("alpha must be one of 2, 1, 0, -1, -2, got " + std::to_string(intervals.alpha));
+    // Strict gap rule always (theo.hpp): a term is used only if every sample it touches is valid.
+    if (gaps.policy == GapPolicy::tolerant && !(gaps.min_valid > 0 && gaps.min_valid <= 1))
+        throw_invalid_argument("min_valid must lie in (0, 1], got " + std::to_string(gaps.min_valid));
+    const PhaseSeries<Acc> s = make_phase_series<Acc>(data, tau0, kind, GapOptions::strict());
+    return theo_curve_of_phase<Scalar>(which, s, tau0, grid, kind, intervals, bias);
 }
 
 }  // namespace allan::detail
