@@ -59,6 +59,7 @@ add_library(allan
   src/core/expected_statistic.cpp
   src/core/fit.cpp
   src/core/fit_check.cpp
+  src/core/imu.cpp
   src/core/kalman.cpp
   src/core/model_spec.cpp
   src/core/modified_scan.cpp
@@ -100,6 +101,8 @@ add_library(allan_io
   src/io/geodesy.cpp
   src/io/gnss_errors.cpp
   src/io/gsi_coordinates.cpp
+  src/io/imu_config.cpp
+  src/io/imu_log.cpp
   src/io/json_pieces.cpp
   src/io/nmea.cpp
   src/io/output_file.cpp
@@ -135,7 +138,7 @@ if(ALLAN_BUILD_CLI)
                            src/cli/json_output.cpp src/cli/solution_options.cpp src/cli/analyze_command.cpp
                            src/cli/kalman_command.cpp src/cli/gap_options.cpp src/cli/output_file.cpp
                            src/cli/tau_options.cpp src/cli/statistic_option.cpp
-                           src/cli/stream_input.cpp src/cli/fit_options.cpp)
+                           src/cli/stream_input.cpp src/cli/fit_options.cpp src/cli/imu_command.cpp)
   set_target_properties(allan_cli PROPERTIES OUTPUT_NAME allan)
   target_link_libraries(allan_cli PRIVATE allan::allan allan::io CLI11::CLI11 nlohmann_json::nlohmann_json)
   target_include_directories(allan_cli PRIVATE src)  # io/json_pieces.hpp, the JSON it shares with allan_io

@@ -119,6 +119,9 @@ if(ALLAN_BUILD_CLI)
   allan_add_cli_test(cli_threads_test)
   # Named columns (--columns gx,gy), header lines and --skip-rows, against the numbered columns of the same file.
   allan_add_cli_test(cli_columns_test nlohmann_json::nlohmann_json)
+  # allan imu: a simulated six-axis log in every layout, the Kalibr and OpenVINS files (parsed by yaml-cpp), the MPU-6050 log.
+  find_package(yaml-cpp REQUIRED)
+  allan_add_cli_test(cli_imu_test nlohmann_json::nlohmann_json yaml-cpp)
   add_subdirectory(cli)
 endif()
 

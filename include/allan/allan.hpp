@@ -12,6 +12,7 @@
 #include <allan/fit_check.hpp>
 #include <allan/gaps.hpp>
 #include <allan/hadamard.hpp>
+#include <allan/imu.hpp>
 #include <allan/kalman.hpp>
 #include <allan/model_spec.hpp>
 #include <allan/models.hpp>

@@ -17,6 +17,9 @@ void add_errors_command(CLI::App& app);
 /// `allan fit`: the noise model of each series, with sd, and repeatability over several (docs/design.md §4).
 void add_fit_command(CLI::App& app);
 
+/// `allan imu`: the noise model of a static IMU log per axis, and Kalibr's / OpenVINS' noise files.
+void add_imu_command(CLI::App& app);
+
 /// `allan psd`: Welch PSD with frequency averaging (docs/design.md §4).
 void add_psd_command(CLI::App& app);
 

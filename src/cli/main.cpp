@@ -82,6 +82,7 @@ int main(int argc, char** argv) {
     allan::cli::add_dev_command(app);
     allan::cli::add_errors_command(app);
     allan::cli::add_fit_command(app);
+    allan::cli::add_imu_command(app);
     allan::cli::add_kalman_command(app);
     allan::cli::add_model_command(app);
     allan::cli::add_psd_command(app);

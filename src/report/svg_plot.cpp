@@ -700,6 +700,25 @@ std::string to_svg(const LogLogPlot& plot) {
     return doc.take();
 }
 
+std::string to_svg(const std::vector<LogLogPlot>& panels) {
+    if (panels.empty()) fail("no panels");
+    std::string inner;
+    int width = 0, height = 0;
+    for (const LogLogPlot& panel : panels) {
+        std::string doc = to_svg(panel);
+        doc.erase(0, doc.find("<svg"));  // the XML declaration belongs to the outer document only
+        doc.replace(0, 4, "<svg class=\"panel\" x=\"" + std::to_string(width) + "\"");
+        inner += doc;
+        width += panel.width;
+        height = std::max(height, panel.height);
+    }
+    const std::string w = std::to_string(width), h = std::to_string(height);
+    return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" + w +
+           "\" height=\"" + h + "\" viewBox=\"0 0 " + w + " " + h + "\">\n" + inner + "</svg>\n";
+}
+
+void write_svg(const std::vector<LogLogPlot>& panels, const std::string& path) { io::write_output(path, to_svg(panels)); }
+
 void write_svg(const LogLogPlot& plot, const std::string& path) {
     // to_svg first: a bad plot throws before the file is touched; the file is replaced only once written.
     io::write_output(path, to_svg(plot));

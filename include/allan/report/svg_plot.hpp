@@ -64,9 +64,17 @@ const std::string& palette_colour(std::size_t i);
 /// drawable point in the whole chart. A series with no drawable point or bar is left out (and its label).
 std::string to_svg(const LogLogPlot& plot);
 
+/// Charts side by side in one SVG 1.1 document (a two-panel figure: gyroscopes, accelerometers): each chart
+/// as to_svg draws it, in a nested `<svg class="panel" x="X">` at its own size, left to right; the document is
+/// as wide as their sum and as high as the highest. Throws what to_svg throws, and for no charts.
+std::string to_svg(const std::vector<LogLogPlot>& panels);
+
 /// Writes to_svg(plot) to `path`, through a temporary file in its folder renamed over it once complete (a
 /// failure leaves the old file). Throws what to_svg throws (before touching the file), and
 /// allan::invalid_argument("PATH: cannot open for writing: REASON") or ("PATH: cannot write: REASON").
 void write_svg(const LogLogPlot& plot, const std::string& path);
+
+/// Writes to_svg(panels) to `path`, as write_svg.
+void write_svg(const std::vector<LogLogPlot>& panels, const std::string& path);
 
 }  // namespace allan::report
