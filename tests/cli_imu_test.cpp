@@ -8,6 +8,7 @@
 #include "support/command.hpp"
 #include "support/scratch.hpp"
 
+#include <allan/imu.hpp>
 #include <allan/io/imu_log.hpp>
 #include <allan/model_spec.hpp>
 #include <allan/simulate.hpp>
@@ -279,6 +280,46 @@ TEST(CliImu, BadLogsAndOptionsFailInOneLine) {
     expect_one_line_failure("imu --input " + quoted(backwards) + " --kalibr " + quoted(backwards), "--kalibr");
     expect_one_line_failure("imu --input " + quoted(backwards) + " --axis-policy per-axis --kalibr " + quoted(scratch_path("x.yaml")),
                             "one value per sensor");
+}
+
+// A log low-pass filtered before it was written (a 4-sample moving average of white noise, as a decimating
+// driver leaves it): successive differences no longer anticorrelate (lag-1 0 instead of -0.5), which the notes say; an
+// unfiltered white log of the same length gets no such note.
+TEST(CliImu, AFilteredLogIsFlagged) {
+    const Eigen::VectorXd w = allan::simulate(allan::parse_model("white(N=1e-3)"), 0.01, 40003, 7);
+    for (bool filtered : {true, false}) {
+        const std::string path = scratch_path(filtered ? "imu_filtered.csv" : "imu_white.csv");
+        {
+            std::FILE* f = std::fopen(path.c_str(), "w");
+            std::fputs("t,gx,gy,gz,ax,ay,az\n", f);
+            for (int i = 0; i < 40000; ++i) {
+                const double v = filtered ? (w[i] + w[i + 1] + w[i + 2] + w[i + 3]) / 4 : w[i];
+                std::fprintf(f, "%.3f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", i * 0.01, v, v, v, v, v, v);
+            }
+            std::fclose(f);
+        }
+        const nlohmann::json j = imu_json("--input " + quoted(path));
+        ASSERT_FALSE(j.is_null());
+        std::size_t flagged = 0;
+        for (const auto& note : j["notes"]) flagged += note.get<std::string>().find("filtered or decimated") != std::string::npos;
+        EXPECT_EQ(flagged, filtered ? 6u : 0u) << j["notes"];
+    }
+}
+
+// A Gauss–Markov bias far longer than the log (Tc = 20 000 s in 2 h) is, over the log, a random walk of the
+// driving density q = σ√(2/Tc) (AVAR q²τ/3 for τ ≪ Tc): whichever the fit takes, K must be that q (within
+// the 35 % of the random-walk goal). Seeds 11 and 12: the fit takes a walk; 17: a GM of Tc ≈ 700 s (its hump
+// at 1300 s, beyond a tenth of the log), which must be counted as the walk, not listed as a GM.
+TEST(ImuAxis, ABiasLongerThanTheLogIsItsRandomWalk) {
+    const double tc = 20000, sigma = 2e-3, q = sigma * std::sqrt(2 / tc);
+    for (std::uint64_t seed : {11u, 12u, 17u}) {
+        const Eigen::VectorXd y = allan::simulate(allan::parse_model("white(N=2e-4) + gm(tc=20000, sigma=2e-3)"), 0.02, 360000, seed);
+        const allan::ImuAxisNoise a = allan::analyze_imu_axis(y, 0.02, allan::ImuSensor::gyroscope, "gz");
+        ASSERT_TRUE(a.K.present()) << to_string(a.fit.model);
+        EXPECT_NEAR(a.K.value / q, 1.0, 0.35) << "seed " << seed << ": " << to_string(a.fit.model);
+        for (const allan::GaussMarkov& g : a.gauss_markov) EXPECT_LT(g.tc, 100) << to_string(a.fit.model);
+        EXPECT_NEAR(a.N.value / 2e-4, 1.0, 0.05);
+    }
 }
 
 // Timestamps: a gap of 10 missing rows becomes 10 NaN slots; jitter below half a step keeps every sample.

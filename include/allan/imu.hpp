@@ -12,6 +12,9 @@
 ///   B  bias instability [u]: the flicker floor, AVAR 2B²ln2/π, σ_min ≈ 0.664·B;
 /// each with its sd from the fit. Beside them the Table 1 read-offs of the curve (read_off.hpp), so that a
 /// reader can check the fit against the plot.
+/// A Gauss–Markov term whose hump (at 1.8926·Tc) lies beyond a tenth of the log, where the curve's points
+/// keep too few degrees of freedom to show it fall again, is over the log a random walk of density q = σ√(2/Tc) (AVAR q²τ/3
+/// for τ ≪ Tc): it is counted in K (in quadrature with a fitted walk), not listed as a GM.
 /// A term the fit did not include is reported absent (NaN), never invented; for K, the curve's last
 /// point gives an upper bound instead (K² ≤ 3·AVAR_hi(τ)/τ: a random walk larger than that would lift the
 /// curve above the interval there), which is what a filter needs from a log too short to show the walk.
@@ -55,7 +58,7 @@ struct ImuAxisNoise {
     double tau_min = 0, sigma_min = 0;  ///< the curve's lowest point: τ [s] and σ [u]
     /// Table 1's read-offs of the curve (read_off.hpp): N, K, B; NaN where the curve has no region of the slope.
     double N_read = 0, K_read = 0, B_read = 0;
-    std::vector<GaussMarkov> gauss_markov;  ///< the fitted GM terms (correlated bias), in model order
+    std::vector<GaussMarkov> gauss_markov;  ///< the fitted GM terms whose hump the curve shows (correlated bias), in model order
     std::vector<std::string> notes;         ///< what a reader should know (a term absent, a fit warning)
 };
 

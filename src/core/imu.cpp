@@ -57,8 +57,39 @@ ImuAxisNoise analyze_imu_axis(const Eigen::Ref<const Eigen::VectorXd>& y, double
     out.N = fitted(out.fit, "white", "N");
     out.K = fitted(out.fit, "rw", "K");
     out.B = fitted(out.fit, "flicker", "B");
-    for (const Term& t : out.fit.model.terms)
-        if (const auto* gm = std::get_if<GaussMarkov>(&t)) out.gauss_markov.push_back(*gm);
+    // A GM term whose hump lies beyond a tenth of the log, where the curve's points have a few degrees of
+    // freedom left and cannot show it fall again, is over the log a random walk of the driving density q = σ√(2/Tc) (AVAR q²τ/3 for
+    // τ ≪ Tc): the fit cannot tell the two apart, and a filter needs it as the walk. Its K joins the walk's
+    // in quadrature (independent terms' variances add).
+    const double tau_max = static_cast<double>(y.size()) * tau0 / 10;
+    // W = K² + Σ q²; var(x²) ≈ (2x·sd_x)² for each part; sd(√W) = sd(W)/(2√W).
+    const auto square_var = [](double x, double sd) { return (2 * x * sd) * (2 * x * sd); };
+    double walk2 = out.K.present() ? out.K.value * out.K.value : 0, walk_var = out.K.present() ? square_var(out.K.value, out.K.sd) : 0;
+    bool walk_from_gm = false;
+    for (std::size_t i = 0; i < out.fit.model.terms.size(); ++i) {
+        const auto* gm = std::get_if<GaussMarkov>(&out.fit.model.terms[i]);
+        if (!gm) continue;
+        if (gauss_markov_peak_tau_over_tc * gm->tc <= tau_max) {
+            out.gauss_markov.push_back(*gm);
+            continue;
+        }
+        const double q = gm->sigma * std::sqrt(2.0 / gm->tc);
+        double sd_sigma = nan, sd_tc = nan;
+        for (const FittedParameter& p : out.fit.parameters)
+            if (p.term_index == i) (p.name == "sigma" ? sd_sigma : sd_tc) = p.sd;
+        // Relative sd of q from those of σ and Tc, their correlation left out (they trade off along q = const,
+        // so this overstates it).
+        const double relative = std::hypot(sd_sigma / gm->sigma, 0.5 * sd_tc / gm->tc);
+        walk_var += square_var(q, q * relative);
+        walk2 += q * q;
+        walk_from_gm = true;
+        out.notes.push_back("gm(tc=" + format_tau(gm->tc) + " s) peaks beyond a tenth of the log (" + format_tau(tau_max) +
+                            " s): over the log it is a random walk of K = sigma*sqrt(2/tc) = " + format_number(q) + ", counted in K");
+    }
+    if (walk_from_gm) {
+        const double k = std::sqrt(walk2);
+        out.K = {k, std::sqrt(walk_var) / (2 * k)};
+    }
 
     const auto lowest = std::min_element(out.curve.points.begin(), out.curve.points.end(),
                                          [](const CurvePoint& a, const CurvePoint& b) { return a.avar < b.avar; });
