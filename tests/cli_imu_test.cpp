@@ -22,6 +22,7 @@
 #include <cstdio>
 #include <fstream>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -233,6 +234,18 @@ TEST(CliImu, KalibrYamlHasExactlyKalibrsKeysAndTheJsonsValues) {
     for (const char* axis : {"w_RS_S_x", "w_RS_S_z", "a_RS_S_y"}) EXPECT_NE(svg.find(std::string("data-label=\"") + axis + "\""), std::string::npos) << axis;
 }
 
+// --axis-policy mean takes the mean of the axes; --skip and --duration keep the window's samples only.
+TEST(CliImu, MeanPolicyAndTimeWindow) {
+    const nlohmann::json j = imu_json("--input " + quoted(euroc_file()) + " --axis-policy mean --skip 600 --duration 3600");
+    ASSERT_FALSE(j.is_null());
+    EXPECT_EQ(j["timing"]["samples"], 3600 * 200);  // [600 s, 4200 s), as every window
+    double mean = 0;
+    for (std::size_t a = 3; a < 6; ++a) mean += j["axes"][a]["N"]["value"].get<double>() / 3;
+    EXPECT_NEAR(j["kalibr"]["accelerometer_noise_density"].get<double>(), mean, 1e-15);
+    EXPECT_EQ(j["kalibr"]["axis_policy"], "mean");
+    for (std::size_t a = 0; a < 6; ++a) EXPECT_NEAR(j["axes"][a]["N"]["value"].get<double>() / kTruth[a].N, 1.0, 0.05);
+}
+
 // The MPU-6050 datasheet (InvenSense PS-MPU-6000A-00 rev. 3.4, Tables 6.1–6.2): rate noise spectral density
 // 0.005 °/s/√Hz, accelerometer power spectral density 400 µg/√Hz.
 TEST(CliImu, TheBundledMpu6050LogGivesItsTable) {
@@ -243,6 +256,15 @@ TEST(CliImu, TheBundledMpu6050LogGivesItsTable) {
     EXPECT_NE(table.out.find("(logger layout), 44930 samples at 100 Hz, 7.5 min"), std::string::npos) << table.out;
     EXPECT_NE(table.out.find("random walk (K) needs about 3 h"), std::string::npos);
     for (const char* axis : {"gx", "gy", "gz", "ax", "ay", "az"}) EXPECT_NE(table.out.find(std::string("\n  ") + axis + " "), std::string::npos) << axis;
+    // The table's field units: N in deg/sqrt(h) = N [rad/s/sqrt(Hz)] * 60 * 180/pi (1 deg/s/sqrt(Hz) = 60 deg/sqrt(h)),
+    // and in ug/sqrt(Hz) = N [m/s^2/sqrt(Hz)] / 9.80665e-6; the row's third field.
+    const auto third_field = [&](const std::string& axis) {
+        const std::size_t row = table.out.find("\n  " + axis + " ");
+        std::istringstream fields(table.out.substr(row, table.out.find('\n', row + 1) - row));
+        std::string name, value, pm, sd, alternative;
+        fields >> name >> value >> pm >> sd >> alternative;
+        return std::stod(alternative);
+    };
 
     const nlohmann::json j = imu_json("--input " + quoted(log) + options);
     ASSERT_FALSE(j.is_null());
@@ -263,6 +285,8 @@ TEST(CliImu, TheBundledMpu6050LogGivesItsTable) {
         const double white = std::sqrt((d - d.mean()).square().mean() / 2) * std::sqrt(0.01);
         EXPECT_NEAR(n / white, 1.0, 0.10);
         const double datasheet = a < 3 ? 0.005 * kPi / 180 : 400e-6 * kG;
+        const double field_unit = a < 3 ? n * 60 * 180 / kPi : n / (kG * 1e-6);
+        EXPECT_NEAR(third_field(axis["axis"].get<std::string>()) / field_unit, 1.0, 1e-3);  // 4 digits printed
         EXPECT_GT(n, datasheet / 3);
         EXPECT_LT(n, datasheet * 3);
     }
