@@ -8,12 +8,12 @@ cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
-for fuzzer in rtklib_pos nmea pbo_pos ubx; do
+for fuzzer in rtklib_pos nmea pbo_pos ubx imu_log; do
   corpus="$work/$fuzzer"
   mkdir -p "$corpus"
   # Small seeds: the first lines of each bundled solution file (uncompressed), and the synthetic UBX
   # files (tests/data/gnss/SOURCE-ubx-seeds.md), one of them UBX frames and NMEA mixed, for every reader.
-  for f in tests/data/gnss/*; do
+  for f in tests/data/gnss/* tests/data/imu/*; do
     case "$f" in
       *.gz) gzip -dc "$f" | head -c 4096 > "$corpus/$(basename "$f" .gz)" || true ;;
       *.md|*LICENSE*) ;;

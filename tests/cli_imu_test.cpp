@@ -293,11 +293,14 @@ TEST(CliImu, TheBundledMpu6050LogGivesItsTable) {
 }
 
 TEST(CliImu, BadLogsAndOptionsFailInOneLine) {
-    const std::string unknown = scratch_path("imu_unknown.csv"), backwards = scratch_path("imu_backwards.csv");
+    const std::string unknown = scratch_path("imu_unknown.csv"), backwards = scratch_path("imu_backwards.csv"),
+                      jump = scratch_path("imu_jump.csv");
     std::ofstream(unknown) << "a,b,c\n1,2,3\n4,5,6\n";
+    std::ofstream(jump) << "t,gx,gy,gz,ax,ay,az\n0,1,1,1,1,1,1\n0.01,1,1,1,1,1,1\n0.02,1,1,1,1,1,1\n1e12,1,1,1,1,1,1\n";
     std::ofstream(backwards) << "t,gx,gy,gz,ax,ay,az\n0,1,1,1,1,1,1\n0.01,1,1,1,1,1,1\n0.005,1,1,1,1,1,1\n";
     expect_one_line_failure("imu --input " + quoted(unknown), unknown + ":1:1: no IMU layout recognised");
     expect_one_line_failure("imu --input " + quoted(backwards), backwards + ":4:1: the time does not increase");
+    expect_one_line_failure("imu --input " + quoted(jump), jump + ":5:1: the time jumps by 1e+12 s");
     // Options are checked before the log is read.
     expect_one_line_failure("imu --input " + quoted(backwards) + " --gyro-scale 0", "--gyro-scale");
     expect_one_line_failure("imu --input " + quoted(backwards) + " --gyro-scale 1/x", "--gyro-scale");

@@ -276,7 +276,13 @@ ImuLog read_imu_log(const std::string& path, const ImuLogOptions& o) {
             if (step > 0.5 * timing.median_step && step < 1.5 * timing.median_step) sum += step, ++count;
         const double step = sum / static_cast<double>(count);
         for (std::int64_t i = 0; i < n; ++i) {
-            slot[static_cast<std::size_t>(i)] = std::llround((t[static_cast<std::size_t>(begin + i)] - t0) / step);
+            const double at = (t[static_cast<std::size_t>(begin + i)] - t0) / step;
+            // A grid mostly of gaps comes from a wrong timestamp, not from a log: refuse it (and its memory).
+            if (at > 4.0 * static_cast<double>(n))
+                throw parse_error(path, line_of_row(path, p.skip_rows, begin + i), 1,
+                                  "the time jumps by " + format_number(t[static_cast<std::size_t>(begin + i)] - t[static_cast<std::size_t>(begin + i - 1)]) +
+                                      " s: more than three quarters of the " + format_number(step) + " s grid would be gaps (a wrong timestamp?)");
+            slot[static_cast<std::size_t>(i)] = std::llround(at);
             if (i > 0 && slot[static_cast<std::size_t>(i)] <= slot[static_cast<std::size_t>(i - 1)])
                 throw parse_error(path, line_of_row(path, p.skip_rows, begin + i), 1,
                                   "two samples in one slot of the " + format_number(step) +
