@@ -170,10 +170,11 @@ TEST(CliImu, EveryLayoutGivesTheSimulatedDensitiesAndWalks) {
                                                                    {"rostopic", quoted(rostopic_file())},
                                                                    {"logger", quoted(logger_file()) + " --gyro-unit deg/s --accel-unit g"},
                                                                    {"generic", quoted(counts_file()) + kCountsOptions}};
+    // The values only (the sd's bootstrap, the default at this length, is the MPU-6050 test's): no replicas.
     std::vector<nlohmann::json> results;
     for (const auto& [layout, args] : runs) {
         SCOPED_TRACE(layout);
-        const nlohmann::json j = imu_json("--input " + args);
+        const nlohmann::json j = imu_json("--input " + args + " --bootstrap 0");
         ASSERT_FALSE(j.is_null());
         EXPECT_EQ(j["layout"], layout);
         EXPECT_NEAR(j["tau0"].get<double>(), 1 / kRate, 1e-12);
@@ -203,7 +204,7 @@ TEST(CliImu, EveryLayoutGivesTheSimulatedDensitiesAndWalks) {
 TEST(CliImu, KalibrYamlHasExactlyKalibrsKeysAndTheJsonsValues) {
     const std::string yaml = scratch_path("imu.yaml"), openvins = scratch_path("kalibr_imu_chain.yaml"), plot = scratch_path("imu.svg");
     const nlohmann::json j = imu_json("--input " + quoted(euroc_file()) + " --kalibr " + quoted(yaml) + " --openvins " +
-                                      quoted(openvins) + " --plot " + quoted(plot) + " --inflate 2");
+                                      quoted(openvins) + " --plot " + quoted(plot) + " --inflate 2 --bootstrap 0");
     ASSERT_FALSE(j.is_null());
     const YAML::Node k = YAML::LoadFile(yaml);
     std::set<std::string> keys;
@@ -236,7 +237,7 @@ TEST(CliImu, KalibrYamlHasExactlyKalibrsKeysAndTheJsonsValues) {
 
 // --axis-policy mean takes the mean of the axes; --skip and --duration keep the window's samples only.
 TEST(CliImu, MeanPolicyAndTimeWindow) {
-    const nlohmann::json j = imu_json("--input " + quoted(euroc_file()) + " --axis-policy mean --skip 600 --duration 3600");
+    const nlohmann::json j = imu_json("--input " + quoted(euroc_file()) + " --axis-policy mean --skip 600 --duration 3600 --bootstrap 0");
     ASSERT_FALSE(j.is_null());
     EXPECT_EQ(j["timing"]["samples"], 3600 * 200);  // [600 s, 4200 s), as every window
     double mean = 0;
@@ -268,6 +269,8 @@ TEST(CliImu, TheBundledMpu6050LogGivesItsTable) {
 
     const nlohmann::json j = imu_json("--input " + quoted(log) + options);
     ASSERT_FALSE(j.is_null());
+    // The default sd at this length: a bootstrap of 20 replicas, not the understated Gauss-Newton one.
+    EXPECT_EQ(j["axes"][0]["uncertainty"], "bootstrap 20");
     // The samples' own white level, independent of the fit: sd of the first differences / √2, times √τ0.
     const allan::io::ImuLog raw = allan::io::read_imu_log(
         log, [] {

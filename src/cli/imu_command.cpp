@@ -40,11 +40,16 @@ struct ImuOptions {
     std::string time, time_unit, gyro_unit = "rad/s", accel_unit = "m/s2", gyro_scale = "1", accel_scale = "1";
     std::string axis_policy = "worst";
     double rate = 0, inflate = 1;
-    int bootstrap = 0;
+    int bootstrap = -1;  // -1: auto (kAutoBootstrap replicas up to kAutoBootstrapSamples per axis, else none)
     std::uint64_t seed = 1;
     bool json = false;
     WindowOptions window;
 };
+
+// The default sd: a parametric bootstrap where it is affordable (about 0.3 s a replica per axis of 1.4 M
+// samples on 2 cores), Gauss–Newton (understated, and said so) beyond, where the replicas would take minutes.
+constexpr int kAutoBootstrap = 20;
+constexpr std::int64_t kAutoBootstrapSamples = 2000000;
 
 // "0.5", "1e-3" or "1/131" (a counts-per-unit convention): the factor, > 0.
 double parse_scale(const std::string& text, const char* option) {
@@ -143,9 +148,12 @@ std::vector<std::string> log_notes(const io::ImuLog& log, const std::vector<ImuA
     return notes;
 }
 
+// A value whose sd exceeds it is not identifiable from this log: marked '?'.
+bool identifiable(const ValueWithSd& v) { return v.present() && std::isfinite(v.sd) && v.sd <= std::abs(v.value); }
+
 nlohmann::json value_json(const ValueWithSd& v) {
     if (!v.present()) return nullptr;
-    return {{"value", v.value}, {"sd", v.sd}};
+    return {{"value", v.value}, {"sd", v.sd}, {"identifiable", identifiable(v)}};
 }
 
 nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
@@ -173,7 +181,7 @@ nlohmann::json axis_json(const ImuAxisNoise& a) {
 std::string cell(const ValueWithSd& v, double factor = 1) {
     if (!v.present()) return "            -            ";
     char text[48];
-    std::snprintf(text, sizeof text, "%11.4e ± %-10.2e", v.value * factor, v.sd * factor);
+    std::snprintf(text, sizeof text, "%11.4e ± %-9.2e%s", v.value * factor, v.sd * factor, identifiable(v) ? " " : "?");
     return text;
 }
 
@@ -188,7 +196,8 @@ void print_table(const ImuOptions& o, const io::ImuLog& log, const std::vector<I
     for (const std::string& n : notes) std::printf("# note: %s\n", n.c_str());
     for (ImuSensor sensor : {ImuSensor::gyroscope, ImuSensor::accelerometer}) {
         const SensorUnits& u = units_of(sensor);
-        std::printf("#\n# %ss (%s); sd: %s\n", to_string(sensor), u.si, axes.front().fit.uncertainty.c_str());
+        std::printf("#\n# %ss (%s); sd: %s; ? marks a value whose sd exceeds it (not identifiable from this log)\n", to_string(sensor), u.si,
+                    axes.front().fit.uncertainty.c_str());
         std::printf("# %-10s %-25s %-14s %-25s %-25s %-14s %s\n", "axis", (std::string("N [") + u.density + "]").c_str(),
                     (std::string("N [") + u.alt_density + "]").c_str(), (std::string("K [") + u.walk + "]").c_str(),
                     (std::string("B [") + u.si + "]").c_str(), (std::string("B [") + u.alt_bias + "]").c_str(), "tau_min [s]");
@@ -259,9 +268,10 @@ void run(const ImuOptions& o) {
     if (!(o.inflate > 0) || !std::isfinite(o.inflate)) throw invalid_argument("--inflate must be > 0, got " + std::to_string(o.inflate));
     require_distinct_files({{"--input", o.input}}, {{"--kalibr", o.kalibr}, {"--openvins", o.openvins}, {"--plot", o.plot}});
 
+    if (o.bootstrap < -1) throw invalid_argument("--bootstrap must be >= 0, got " + std::to_string(o.bootstrap));
     const io::ImuLog log = io::read_imu_log(o.input, read);
     ImuAnalysisOptions analysis;
-    analysis.bootstrap = o.bootstrap;
+    analysis.bootstrap = o.bootstrap >= 0 ? o.bootstrap : log.timing.slots <= kAutoBootstrapSamples ? kAutoBootstrap : 0;
     analysis.seed = o.seed;
     std::vector<ImuAxisNoise> axes;
     for (ImuSensor sensor : {ImuSensor::gyroscope, ImuSensor::accelerometer})
@@ -273,7 +283,10 @@ void run(const ImuOptions& o) {
                 throw invalid_argument(o.input + ", axis " + name + ": " + e.what());
             }
         }
-    const std::vector<std::string> notes = log_notes(log, axes);
+    std::vector<std::string> notes = log_notes(log, axes);
+    if (o.bootstrap < 0 && analysis.bootstrap == 0)
+        notes.push_back("the sd are Gauss-Newton's (understated): a bootstrap of " + std::to_string(log.timing.slots) +
+                        " samples per axis takes minutes; --bootstrap 20 gives honest ones");
     // Kalibr's values: required for the files; for the table and JSON only where every axis has its N.
     std::unique_ptr<KalibrNoise> kalibr;
     const bool files = !o.kalibr.empty() || !o.openvins.empty();
@@ -342,7 +355,9 @@ void add_imu_command(CLI::App& app) {
     cmd->add_option("--inflate", o->inflate, "multiply the yaml values by this (default 1), recorded in a comment");
     cmd->add_option("--rostopic", o->rostopic, "the yaml's rostopic (default /imu0)");
     cmd->add_option("--plot", o->plot, "write the two-panel Allan deviation plot (SVG) here (never the input)");
-    cmd->add_option("--bootstrap", o->bootstrap, "parametric bootstrap replicas for honest sd (default 0: Gauss-Newton, understated)");
+    cmd->add_option("--bootstrap", o->bootstrap,
+                    "parametric bootstrap replicas for the sd (default: 20 for logs up to 2 M samples per axis, else 0: "
+                    "Gauss-Newton, understated, with a note)");
     cmd->add_option("--seed", o->seed, "seed of the bootstrap (default 1)");
     cmd->add_flag("--json", o->json, "print JSON instead of the table");
     cmd->callback([o] { run(*o); });
