@@ -8,6 +8,7 @@
 #include "support/command.hpp"
 #include "support/scratch.hpp"
 
+#include <allan/error.hpp>
 #include <allan/imu.hpp>
 #include <allan/io/imu_log.hpp>
 #include <allan/model_spec.hpp>
@@ -376,6 +377,20 @@ TEST(ImuLog, GapsBecomeEmptySlotsAndJitterIsMeasured) {
     EXPECT_TRUE(std::isnan(log.gyro[0][305]));
     EXPECT_EQ(log.gyro[0][310], 310.0);
     EXPECT_EQ(log.accel[2][0], 9.8);
+    // The same text in memory gives the same log, and the same errors at the same lines.
+    const allan::io::ImuLog again = allan::io::parse_imu_log(slurp(path), path);
+    EXPECT_EQ(again.timing.slots, log.timing.slots);
+    EXPECT_EQ(again.timing.tau0, log.timing.tau0);
+    for (std::size_t a = 0; a < 3; ++a) {
+        EXPECT_EQ(again.gyro[a].cwiseEqual(log.gyro[a]).count(), log.gyro[a].size() - 10);  // all but the 10 NaN gaps
+        EXPECT_EQ(again.accel[a].array().isNaN().count(), 10);
+    }
+    try {
+        allan::io::parse_imu_log("t,gx,gy,gz,ax,ay,az\r\n# a comment\r\n0,1,1,1,1,1,1\r\n0.01,1,1,1,1,1,1\r\n0.01,1,1,1,1,1,1\r\n", "mem.csv");
+        ADD_FAILURE() << "a repeated time was accepted";
+    } catch (const allan::parse_error& e) {
+        EXPECT_EQ(e.line(), 5) << e.what();
+    }
 }
 
 }  // namespace

@@ -32,23 +32,34 @@ namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
-// The lines of the file's first 64 KiB (plain or gzip'd: zlib reads both), without line ends.
-std::vector<std::string> first_lines(const std::string& path) {
-    gzFile file = gzopen(path.c_str(), "rb");
-    if (!file) throw parse_error(path, 0, 0, std::string("cannot open: ") + std::strerror(errno));
-    std::string text(64 * 1024, '\0');
-    const int got = gzread(file, text.data(), static_cast<unsigned>(text.size()));
-    gzclose(file);
-    if (got < 0) throw parse_error(path, 0, 0, "cannot read");
-    text.resize(static_cast<std::size_t>(got));
+// Where the log's text comes from: a file (plain or gzip'd: zlib reads both) or text in memory.
+struct Source {
+    const std::string& name;   // the path, or the name messages give the text
+    const std::string* text;   // null: read the file `name`
+};
+
+// The lines of the first 64 KiB, without line ends.
+std::vector<std::string> first_lines(const Source& source) {
+    std::string head;
+    if (source.text) {
+        head = source.text->substr(0, 64 * 1024);
+    } else {
+        gzFile file = gzopen(source.name.c_str(), "rb");
+        if (!file) throw parse_error(source.name, 0, 0, std::string("cannot open: ") + std::strerror(errno));
+        head.assign(64 * 1024, '\0');
+        const int got = gzread(file, head.data(), static_cast<unsigned>(head.size()));
+        gzclose(file);
+        if (got < 0) throw parse_error(source.name, 0, 0, "cannot read");
+        head.resize(static_cast<std::size_t>(got));
+    }
     std::vector<std::string> lines;
     std::size_t start = 0;
-    while (start < text.size()) {
-        std::size_t end = text.find_first_of("\r\n", start);
+    while (start < head.size()) {
+        std::size_t end = head.find_first_of("\r\n", start);
         if (end == std::string::npos) break;  // the last, maybe cut, line is not needed
-        lines.push_back(text.substr(start, end - start));
+        lines.push_back(head.substr(start, end - start));
         start = end + 1;
-        if (text[end] == '\r' && start < text.size() && text[start] == '\n') ++start;
+        if (head[end] == '\r' && start < head.size() && head[start] == '\n') ++start;
     }
     return lines;
 }
@@ -113,8 +124,9 @@ struct Plan {
 };
 
 // The layout and the columns, from the first lines and the options.
-Plan plan_of(const std::string& path, const ImuLogOptions& o) {
-    const std::vector<std::string> lines = first_lines(path);
+Plan plan_of(const Source& source, const ImuLogOptions& o) {
+    const std::string& path = source.name;
+    const std::vector<std::string> lines = first_lines(source);
     std::size_t first = 0;
     while (first < lines.size() && trimmed(lines[first]).empty()) ++first;
     if (first == lines.size()) throw parse_error(path, 1, 1, "no IMU data: the file is empty");
@@ -179,50 +191,73 @@ Plan plan_of(const std::string& path, const ImuLogOptions& o) {
     return p;
 }
 
-// The file line of data row `row` (0-based): the row-th line that is not blank, a comment, skipped or the header.
-std::int64_t line_of_row(const std::string& path, std::int64_t skip_rows, std::int64_t row) {
-    gzFile file = gzopen(path.c_str(), "rb");
+// Finds the file line of data row `row` (0-based) from the lines fed in order: the row-th line that is not
+// blank, a comment, skipped or the header.
+class RowLine {
+public:
+    RowLine(std::int64_t skip_rows, std::int64_t row) : skip_rows_(skip_rows), row_(row) {}
+    /// Takes the next line; true once it is the row's.
+    bool feed(std::string_view text) {
+        ++line_;
+        if (line_ <= skip_rows_) return false;
+        const std::string_view t = trimmed(text);
+        if (t.empty() || t.front() == '#' || t.front() == '%') return false;
+        const std::vector<std::string> f = fields_of(t);
+        if (!header_seen_ && std::none_of(f.begin(), f.end(), [](const std::string& x) { return number_of(x).has_value(); })) {
+            header_seen_ = true;
+            return false;
+        }
+        header_seen_ = true;
+        return ++data_ == row_;
+    }
+    std::int64_t line() const { return line_; }
+
+private:
+    std::int64_t skip_rows_, row_, line_ = 0, data_ = -1;
+    bool header_seen_ = false;
+};
+
+std::int64_t line_of_row(const Source& source, std::int64_t skip_rows, std::int64_t row) {
+    RowLine finder(skip_rows, row);
+    if (source.text) {
+        const std::string& text = *source.text;
+        for (std::size_t start = 0; start < text.size();) {
+            std::size_t end = text.find_first_of("\r\n", start);
+            if (end == std::string::npos) end = text.size();
+            if (finder.feed(std::string_view(text).substr(start, end - start))) break;
+            start = end + 1;
+            if (end < text.size() && text[end] == '\r' && start < text.size() && text[start] == '\n') ++start;
+        }
+        return finder.line();
+    }
+    gzFile file = gzopen(source.name.c_str(), "rb");
     if (!file) return 0;
     char buffer[1 << 16];
-    std::int64_t line = 0, data = -1;
-    bool header_seen = false;
-    while (gzgets(file, buffer, sizeof buffer)) {
-        ++line;
-        if (line <= skip_rows) continue;
-        const std::string_view t = trimmed(buffer);
-        if (t.empty() || t.front() == '#' || t.front() == '%') continue;
-        const std::vector<std::string> f = fields_of(t);
-        if (!header_seen && std::none_of(f.begin(), f.end(), [](const std::string& x) { return number_of(x).has_value(); })) {
-            header_seen = true;
-            continue;
-        }
-        header_seen = true;
-        if (++data == row) break;
-    }
+    while (gzgets(file, buffer, sizeof buffer))
+        if (finder.feed(buffer)) break;
     gzclose(file);
-    return line;
+    return finder.line();
 }
 
 void require_positive(double v, const char* what) {
     if (!(v > 0) || !std::isfinite(v)) throw invalid_argument(std::string(what) + " must be > 0, got " + format_number(v));
 }
 
-}  // namespace
-
-ImuLog read_imu_log(const std::string& path, const ImuLogOptions& o) {
+ImuLog read_log(const Source& source, const ImuLogOptions& o) {
+    const std::string& path = source.name;
     require_positive(o.gyro_scale, "--gyro-scale");
     require_positive(o.accel_scale, "--accel-scale");
     require_positive(o.gyro_unit, "the gyroscope unit");
     require_positive(o.accel_unit, "the accelerometer unit");
     o.window.validate();
-    const Plan p = plan_of(path, o);
+    const Plan p = plan_of(source, o);
     std::vector<std::string> names;
     if (!p.time.empty()) names.push_back(p.time);
     names.insert(names.end(), p.gyro.begin(), p.gyro.end());
     names.insert(names.end(), p.accel.begin(), p.accel.end());
     TextFormat format;
     format.skip_rows = p.skip_rows;
-    TextSeries data = read_text_series(path, names, format);
+    TextSeries data = source.text ? parse_text_series(*source.text, path, names, format) : read_text_series(path, names, format);
     const std::size_t first_axis = p.time.empty() ? 0 : 1;
     const std::int64_t rows = data.rows;
 
@@ -236,10 +271,10 @@ ImuLog read_imu_log(const std::string& path, const ImuLogOptions& o) {
     if (!p.time.empty()) {
         const Eigen::VectorXd& raw = data.values[0];
         for (std::int64_t i = 0; i < rows; ++i) {
-            if (!std::isfinite(raw[i])) throw parse_error(path, line_of_row(path, p.skip_rows, i), 1, "the time is missing (nan)");
+            if (!std::isfinite(raw[i])) throw parse_error(path, line_of_row(source, p.skip_rows, i), 1, "the time is missing (nan)");
             t[static_cast<std::size_t>(i)] = (raw[i] - raw[0]) * p.time_unit;
             if (i > 0 && !(t[static_cast<std::size_t>(i)] > t[static_cast<std::size_t>(i - 1)]))
-                throw parse_error(path, line_of_row(path, p.skip_rows, i), 1,
+                throw parse_error(path, line_of_row(source, p.skip_rows, i), 1,
                                   "the time does not increase (" + format_number(raw[i]) + " after " + format_number(raw[i - 1]) + ")");
         }
     } else {
@@ -279,12 +314,12 @@ ImuLog read_imu_log(const std::string& path, const ImuLogOptions& o) {
             const double at = (t[static_cast<std::size_t>(begin + i)] - t0) / step;
             // A grid mostly of gaps comes from a wrong timestamp, not from a log: refuse it (and its memory).
             if (at > 4.0 * static_cast<double>(n))
-                throw parse_error(path, line_of_row(path, p.skip_rows, begin + i), 1,
+                throw parse_error(path, line_of_row(source, p.skip_rows, begin + i), 1,
                                   "the time jumps by " + format_number(t[static_cast<std::size_t>(begin + i)] - t[static_cast<std::size_t>(begin + i - 1)]) +
                                       " s: more than three quarters of the " + format_number(step) + " s grid would be gaps (a wrong timestamp?)");
             slot[static_cast<std::size_t>(i)] = std::llround(at);
             if (i > 0 && slot[static_cast<std::size_t>(i)] <= slot[static_cast<std::size_t>(i - 1)])
-                throw parse_error(path, line_of_row(path, p.skip_rows, begin + i), 1,
+                throw parse_error(path, line_of_row(source, p.skip_rows, begin + i), 1,
                                   "two samples in one slot of the " + format_number(step) +
                                       " s grid: the timestamps jitter by more than half a step");
         }
@@ -322,6 +357,14 @@ ImuLog read_imu_log(const std::string& path, const ImuLogOptions& o) {
         data.values[first_axis + 3 + a] = Eigen::VectorXd();
     }
     return log;
+}
+
+}  // namespace
+
+ImuLog read_imu_log(const std::string& path, const ImuLogOptions& options) { return read_log({path, nullptr}, options); }
+
+ImuLog parse_imu_log(const std::string& text, const std::string& source, const ImuLogOptions& options) {
+    return read_log({source, &text}, options);
 }
 
 }  // namespace allan::io

@@ -71,4 +71,7 @@ struct ImuLog {
 /// options (a scale or unit not > 0, neither time nor rate, a window that leaves fewer than 2 samples).
 ImuLog read_imu_log(const std::string& path, const ImuLogOptions& options = {});
 
+/// As read_imu_log, from text already in memory; `source` names it in messages.
+ImuLog parse_imu_log(const std::string& text, const std::string& source, const ImuLogOptions& options = {});
+
 }  // namespace allan::io
