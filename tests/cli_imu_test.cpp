@@ -270,6 +270,8 @@ TEST(CliImu, TheBundledMpu6050LogGivesItsTable) {
 
     const nlohmann::json j = imu_json("--input " + quoted(log) + options);
     ASSERT_FALSE(j.is_null());
+    // Standard input gives the same (gzip'd there too).
+    EXPECT_EQ(imu_json("--input - < " + quoted(log) + options)["axes"], j["axes"]);
     // The default sd at this length: a bootstrap of 20 replicas, not the understated Gauss-Newton one.
     EXPECT_EQ(j["axes"][0]["uncertainty"], "bootstrap 20");
     // The samples' own white level, independent of the fit: sd of the first differences / √2, times √τ0.

@@ -3,6 +3,7 @@
 #include <allan/io/imu_log.hpp>
 
 #include <allan/error.hpp>
+#include <allan/io/file_text.hpp>
 #include <allan/models.hpp>
 
 #include <zlib.h>
@@ -361,7 +362,10 @@ ImuLog read_log(const Source& source, const ImuLogOptions& o) {
 
 }  // namespace
 
-ImuLog read_imu_log(const std::string& path, const ImuLogOptions& options) { return read_log({path, nullptr}, options); }
+ImuLog read_imu_log(const std::string& path, const ImuLogOptions& options) {
+    if (path == "-") return parse_imu_log(read_file_text(path), path, options);  // standard input: read once, whole
+    return read_log({path, nullptr}, options);
+}
 
 ImuLog parse_imu_log(const std::string& text, const std::string& source, const ImuLogOptions& options) {
     return read_log({source, &text}, options);

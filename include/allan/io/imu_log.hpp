@@ -66,7 +66,7 @@ struct ImuLog {
     ImuTiming timing;
 };
 
-/// Reads `path` (plain or .gz). Throws parse_error with file:line for what the file holds (no known layout
+/// Reads `path` (plain or .gz; `-`: standard input). Throws parse_error with file:line for what the file holds (no known layout
 /// and no columns given, a missing column, a bad value, time not increasing) and invalid_argument for bad
 /// options (a scale or unit not > 0, neither time nor rate, a window that leaves fewer than 2 samples).
 ImuLog read_imu_log(const std::string& path, const ImuLogOptions& options = {});
