@@ -225,14 +225,17 @@ void print_table(const ImuOptions& o, const io::ImuLog& log, const std::vector<I
 
 // One panel per sensor: the three axes' curves with their models, and the fitted N (τ = 1 s), K (τ = 3 s)
 // and B (σ_min at the minimum) marked.
-std::vector<report::LogLogPlot> imu_panels(const std::vector<ImuAxisNoise>& axes, double tau0, const std::string& input) {
+std::vector<report::LogLogPlot> imu_panels(const std::vector<ImuAxisNoise>& axes, double tau0) {
     std::vector<report::LogLogPlot> panels;
     for (ImuSensor sensor : {ImuSensor::gyroscope, ImuSensor::accelerometer}) {
         const SensorUnits& u = units_of(sensor);
         std::vector<report::AxisCurve> curves;
         for (const ImuAxisNoise& a : axes)
             if (a.sensor == sensor) curves.push_back({a.axis, a.curve, a.fit.model});
-        report::LogLogPlot plot = report::allan_deviation_plot(curves, tau0, u.si, std::string(to_string(sensor)) + "s: " + input);
+        // The units once, in the title: the legend's labels stay short enough not to be cut.
+        report::LogLogPlot plot = report::allan_deviation_plot(curves, tau0, u.si,
+                                                               std::string(to_string(sensor)) + "s: N [" + u.density + "] at 1 s, K [" +
+                                                                   u.walk + "] at 3 s, B and the minimum [" + u.si + "]");
         std::size_t k = 0;
         for (const ImuAxisNoise& a : axes) {
             if (a.sensor != sensor) continue;
@@ -241,14 +244,14 @@ std::vector<report::LogLogPlot> imu_panels(const std::vector<ImuAxisNoise>& axes
             marks.css_class = "read-off";
             marks.colour = report::palette_colour(k++);
             marks.label = a.axis + ":";
-            if (a.N.present()) marks.x.push_back(1.0), marks.y.push_back(a.N.value), marks.label += " N=" + g3(a.N.value) + " " + u.density;
-            if (a.K.present()) marks.x.push_back(3.0), marks.y.push_back(a.K.value), marks.label += " K=" + g3(a.K.value) + " " + u.walk;
+            if (a.N.present()) marks.x.push_back(1.0), marks.y.push_back(a.N.value), marks.label += " N=" + g3(a.N.value);
+            if (a.K.present()) marks.x.push_back(3.0), marks.y.push_back(a.K.value), marks.label += " K=" + g3(a.K.value);
             marks.x.push_back(a.tau_min), marks.y.push_back(a.sigma_min);
-            if (a.B.present()) marks.label += " B=" + g3(a.B.value) + " " + u.si;
-            marks.label += " (min " + g3(a.sigma_min) + " at " + format_tau(a.tau_min) + " s)";
+            if (a.B.present()) marks.label += " B=" + g3(a.B.value);
+            marks.label += ", min " + g3(a.sigma_min) + " at " + format_tau(a.tau_min) + " s";
             plot.series.push_back(marks);
         }
-        plot.width = 900, plot.height = 640;
+        plot.width = 960, plot.height = 640;
         panels.push_back(plot);
     }
     return panels;
@@ -302,7 +305,7 @@ void run(const ImuOptions& o) {
                                                "the per-axis values, their sd and the fitted models: allan imu --input " + o.input + " --json"};
     if (!o.kalibr.empty()) write_output(o.kalibr, io::kalibr_yaml(*kalibr, o.rostopic, comments));
     if (!o.openvins.empty()) write_output(o.openvins, io::openvins_yaml(*kalibr, o.rostopic, comments));
-    if (!o.plot.empty()) report::write_svg(imu_panels(axes, log.timing.tau0, o.input), o.plot);
+    if (!o.plot.empty()) report::write_svg(imu_panels(axes, log.timing.tau0), o.plot);
 
     if (!o.json) return print_table(o, log, axes, notes, kalibr.get());
     const io::ImuTiming& t = log.timing;
@@ -347,7 +350,8 @@ void add_imu_command(CLI::App& app) {
     cmd->add_option("--accel-unit", o->accel_unit, "unit of the accelerometer values after --accel-scale (default m/s2)")->check(CLI::IsMember({"m/s2", "g"}));
     cmd->add_option("--gyro-scale", o->gyro_scale, "multiply the gyroscope values by this (raw counts: e.g. 1/131 for deg/s)");
     cmd->add_option("--accel-scale", o->accel_scale, "multiply the accelerometer values by this (raw counts: e.g. 1/16384 for g)");
-    add_window_options(*cmd, o->window);
+    add_window_options(*cmd, o->window, false,
+                       "seconds from the first sample to leave out (a warm-up); the window applies to the timestamps before gridding");
     cmd->add_option("--kalibr", o->kalibr, "write Kalibr's imu.yaml here (never the input)");
     cmd->add_option("--openvins", o->openvins, "write OpenVINS' kalibr_imu_chain.yaml here (never the input)");
     cmd->add_option("--axis-policy", o->axis_policy, "the value of the yaml files from three axes: worst (default) or mean; per-axis: table and JSON only")

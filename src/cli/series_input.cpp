@@ -84,10 +84,10 @@ io::TimeWindow WindowOptions::window() const {
     return w;
 }
 
-void add_window_options(CLI::App& cmd, WindowOptions& o, bool solution_only) {
+void add_window_options(CLI::App& cmd, WindowOptions& o, bool solution_only, const std::string& skip_help) {
     const std::string where = solution_only ? "the first epoch" : "the first epoch (a text series: sample k lies at k*tau0)";
     const std::string when = " The window applies to a solution's epochs before gridding and before the mean reference.";
-    cmd.add_option("--skip", o.skip, "seconds from " + where + " to leave out (e.g. a receiver's convergence)." + when);
+    cmd.add_option("--skip", o.skip, !skip_help.empty() ? skip_help : "seconds from " + where + " to leave out (e.g. a receiver's convergence)." + when);
     cmd.add_option("--duration", o.duration, "seconds to keep after the --skip (default: to the end)");
 }
 

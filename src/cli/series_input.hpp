@@ -30,8 +30,9 @@ struct WindowOptions {
     io::TimeWindow window() const;
 };
 
-/// Registers --skip S and --duration S on `cmd`; `solution_only`: the command reads solution files only.
-void add_window_options(CLI::App& cmd, WindowOptions& options, bool solution_only = false);
+/// Registers --skip S and --duration S on `cmd`; `solution_only`: the command reads solution files only;
+/// `skip_help`, when given, is --skip's help instead.
+void add_window_options(CLI::App& cmd, WindowOptions& options, bool solution_only = false, const std::string& skip_help = "");
 
 /// What a window kept, for the table header and the JSON.
 struct WindowReport {
