@@ -69,19 +69,23 @@ const SimulatedLog& simulated() {
     return log;
 }
 
-// Writes the log with `row(i, line)` appending row i; `header` first.
+// Writes the scratch file `name`: `header`, then the simulated log's rows, `row(s, i, line)` appending row i.
 template <class Row>
-void write_log(const std::string& path, const std::string& header, Row row) {
+std::string written_log(const char* name, const std::string& header, Row row) {
+    const std::string path = scratch_path(name);
+    const SimulatedLog& s = simulated();
     std::FILE* f = std::fopen(path.c_str(), "w");
-    ASSERT_NE(f, nullptr);
+    EXPECT_NE(f, nullptr) << path;
+    if (!f) return path;
     std::fputs(header.c_str(), f);
     std::string line;
     for (std::int64_t i = 0; i < kSamples; ++i) {
         line.clear();
-        row(i, line);
+        row(s, i, line);
         std::fputs(line.c_str(), f);
     }
     std::fclose(f);
+    return path;
 }
 
 void append(std::string& line, double v, const char* after = ",") {
@@ -98,67 +102,51 @@ nlohmann::json imu_json(const std::string& args) {
 
 // Each layout's file, written once, when first asked for.
 const std::string& euroc_file() {
-    static const std::string path = [] {
-        const std::string p = scratch_path("imu_euroc.csv");
-        const SimulatedLog& s = simulated();
-        write_log(p,
-                  "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],a_RS_S_x [m s^-2],"
-                  "a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]\n",
-                  [&](std::int64_t i, std::string& line) {
-                      line += std::to_string(kStartNs + i * 5000000) + ",";
-                      for (std::size_t a = 0; a < 6; ++a) append(line, s.axes[a][i], a == 5 ? "\n" : ",");
-                  });
-        return p;
-    }();
+    static const std::string path = written_log(
+        "imu_euroc.csv",
+        "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],"
+        "a_RS_S_z [m s^-2]\n",
+        [](const SimulatedLog& s, std::int64_t i, std::string& line) {
+            line += std::to_string(kStartNs + i * 5000000) + ",";
+            for (std::size_t a = 0; a < 6; ++a) append(line, s.axes[a][i], a == 5 ? "\n" : ",");
+        });
     return path;
 }
 
 const std::string& rostopic_file() {
-    static const std::string path = [] {
-        const std::string p = scratch_path("imu_rostopic.csv");
-        const SimulatedLog& s = simulated();
-        write_log(p,
-                  "%time,field.header.seq,field.header.stamp,field.header.frame_id,field.orientation.x,field.orientation.y,"
-                  "field.orientation.z,field.orientation.w,field.angular_velocity.x,field.angular_velocity.y,"
-                  "field.angular_velocity.z,field.linear_acceleration.x,field.linear_acceleration.y,field.linear_acceleration.z\n",
-                  [&](std::int64_t i, std::string& line) {
-                      // The recording time lags the sensor's stamp by a varying delay: the stamp is read.
-                      line += std::to_string(kStartNs + i * 5000000 + 300000 + (i % 7) * 100000) + "," + std::to_string(i) + "," +
-                              std::to_string(kStartNs + i * 5000000) + ",imu_link,0,0,0,1,";
-                      for (std::size_t a = 0; a < 6; ++a) append(line, s.axes[a][i], a == 5 ? "\n" : ",");
-                  });
-        return p;
-    }();
+    static const std::string path = written_log(
+        "imu_rostopic.csv",
+        "%time,field.header.seq,field.header.stamp,field.header.frame_id,field.orientation.x,field.orientation.y,"
+        "field.orientation.z,field.orientation.w,field.angular_velocity.x,field.angular_velocity.y,"
+        "field.angular_velocity.z,field.linear_acceleration.x,field.linear_acceleration.y,field.linear_acceleration.z\n",
+        [](const SimulatedLog& s, std::int64_t i, std::string& line) {
+            // The recording time lags the sensor's stamp by a varying delay: the stamp is read.
+            line += std::to_string(kStartNs + i * 5000000 + 300000 + (i % 7) * 100000) + "," + std::to_string(i) + "," +
+                    std::to_string(kStartNs + i * 5000000) + ",imu_link,0,0,0,1,";
+            for (std::size_t a = 0; a < 6; ++a) append(line, s.axes[a][i], a == 5 ? "\n" : ",");
+        });
     return path;
 }
 
 // A logger: Fs preamble, accelerometers first, in g and deg/s.
 const std::string& logger_file() {
-    static const std::string path = [] {
-        const std::string p = scratch_path("imu_logger.csv");
-        const SimulatedLog& s = simulated();
-        write_log(p, "Fs,200\nLogging Type,1\nInitialization time,-1\nWaiting time,-1\nax,ay,az,gx,gy,gz\n",
-                  [&](std::int64_t i, std::string& line) {
-                      for (std::size_t a = 3; a < 6; ++a) append(line, s.axes[a][i] / kG);
-                      for (std::size_t a = 0; a < 3; ++a) append(line, s.axes[a][i] * 180 / kPi, a == 2 ? "\n" : ",");
-                  });
-        return p;
-    }();
+    static const std::string path = written_log(
+        "imu_logger.csv", "Fs,200\nLogging Type,1\nInitialization time,-1\nWaiting time,-1\nax,ay,az,gx,gy,gz\n",
+        [](const SimulatedLog& s, std::int64_t i, std::string& line) {
+            for (std::size_t a = 3; a < 6; ++a) append(line, s.axes[a][i] / kG);
+            for (std::size_t a = 0; a < 3; ++a) append(line, s.axes[a][i] * 180 / kPi, a == 2 ? "\n" : ",");
+        });
     return path;
 }
 
 // Named columns of raw counts (131 LSB per deg/s, 16384 LSB per g) with a time column in ms.
 const std::string& counts_file() {
-    static const std::string path = [] {
-        const std::string p = scratch_path("imu_counts.csv");
-        const SimulatedLog& s = simulated();
-        write_log(p, "t_ms,acc1,acc2,acc3,rot1,rot2,rot3\n", [&](std::int64_t i, std::string& line) {
+    static const std::string path = written_log(
+        "imu_counts.csv", "t_ms,acc1,acc2,acc3,rot1,rot2,rot3\n", [](const SimulatedLog& s, std::int64_t i, std::string& line) {
             append(line, static_cast<double>(i) * 5.0);
             for (std::size_t a = 3; a < 6; ++a) append(line, s.axes[a][i] / kG * 16384);
             for (std::size_t a = 0; a < 3; ++a) append(line, s.axes[a][i] * 180 / kPi * 131, a == 2 ? "\n" : ",");
         });
-        return p;
-    }();
     return path;
 }
 

@@ -2,6 +2,7 @@
 // inertial engineers use, and the Kalibr / OpenVINS noise files a visual-inertial filter reads.
 
 #include "commands.hpp"
+#include "duration_text.hpp"
 #include "io/json_pieces.hpp"
 #include "output_file.hpp"
 #include "series_input.hpp"
@@ -114,17 +115,6 @@ std::string g3(double v) {
     return text;
 }
 
-std::string duration_text(double seconds) {
-    char text[40];
-    if (seconds < 120)
-        std::snprintf(text, sizeof text, "%.0f s", seconds);
-    else if (seconds < 7200)
-        std::snprintf(text, sizeof text, "%.1f min", seconds / 60);
-    else
-        std::snprintf(text, sizeof text, "%.2f h", seconds / 3600);
-    return text;
-}
-
 std::vector<std::string> log_notes(const io::ImuLog& log, const std::vector<ImuAxisNoise>& axes) {
     std::vector<std::string> notes;
     const io::ImuTiming& t = log.timing;
@@ -133,7 +123,7 @@ std::vector<std::string> log_notes(const io::ImuLog& log, const std::vector<ImuA
         notes.push_back(std::to_string(t.missing) + " missing samples in " + std::to_string(t.gaps) + " gaps (longest " +
                         std::to_string(t.longest_gap) + " samples): left as gaps, the strict rule");
     if (duration < kShortLog)
-        notes.push_back("the log is " + duration_text(duration) + " long: a random walk (K) needs about 3 h of a static log to show; "
+        notes.push_back("the log is " + duration_text(duration, 1) + " long: a random walk (K) needs about 3 h of a static log to show; "
                         "where the fit has none, K is given as an upper bound");
     std::array<const Eigen::VectorXd*, 6> all{&log.gyro[0], &log.gyro[1], &log.gyro[2], &log.accel[0], &log.accel[1], &log.accel[2]};
     for (std::size_t a = 0; a < 6; ++a) {
@@ -189,7 +179,7 @@ void print_table(const ImuOptions& o, const io::ImuLog& log, const std::vector<I
                  const KalibrNoise* kalibr) {
     const io::ImuTiming& t = log.timing;
     std::printf("# allan imu: %s (%s layout), %lld samples at %.6g Hz, %s\n", o.input.c_str(), io::to_string(log.layout),
-                static_cast<long long>(t.samples), 1.0 / t.tau0, duration_text(static_cast<double>(t.slots) * t.tau0).c_str());
+                static_cast<long long>(t.samples), 1.0 / t.tau0, duration_text(static_cast<double>(t.slots) * t.tau0, 1).c_str());
     if (t.from_timestamps)
         std::printf("# timestamps: median step %.6g s, jitter rms %.3g s (max %.3g s), %lld gaps\n", t.median_step, t.jitter_rms, t.jitter_max,
                     static_cast<long long>(t.gaps));

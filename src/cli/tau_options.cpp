@@ -1,6 +1,6 @@
 #include "tau_options.hpp"
+#include "duration_text.hpp"
 
-#include <allan/detail/curve_builder.hpp>
 #include <allan/error.hpp>
 
 #include <algorithm>
@@ -83,19 +83,6 @@ double work(Growth g, double first, double last) {
         case Growth::linear: return (first + last) * (last - first + 1) / 2;
         default: return last - first + 1;
     }
-}
-
-std::string duration_text(double seconds) {
-    char text[64];
-    if (seconds < 120)
-        std::snprintf(text, sizeof text, "%.0f s", seconds);
-    else if (seconds < 7200)
-        std::snprintf(text, sizeof text, "%.0f min", seconds / 60);
-    else if (seconds < 172800)
-        std::snprintf(text, sizeof text, "%.0f h", seconds / 3600);
-    else
-        std::snprintf(text, sizeof text, "%.0f days", seconds / 86400);
-    return text;
 }
 
 }  // namespace

@@ -278,6 +278,7 @@ ImuLog read_log(const Source& source, const ImuLogOptions& o) {
                 throw parse_error(path, line_of_row(source, p.skip_rows, i), 1,
                                   "the time does not increase (" + format_number(raw[i]) + " after " + format_number(raw[i - 1]) + ")");
         }
+        data.values[0] = Eigen::VectorXd();  // the times are in t now
     } else {
         require_positive(p.rate, "the rate");
         for (std::int64_t i = 0; i < rows; ++i) t[static_cast<std::size_t>(i)] = static_cast<double>(i) / p.rate;
@@ -340,6 +341,7 @@ ImuLog read_log(const Source& source, const ImuLogOptions& o) {
         }
         timing.jitter_rms = std::sqrt(squares / static_cast<double>(n));
     }
+    std::vector<double>().swap(t);  // the slots say where each sample goes
     timing.slots = slot.back() + 1;
     timing.missing = timing.slots - n;
     for (std::int64_t i = 1; i < n; ++i) {
