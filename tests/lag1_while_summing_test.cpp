@@ -3,7 +3,9 @@
 // autocorrelation in noise_id_test), bit for bit, for series of one block, of whole blocks and of a partial
 // last block, on 1 to 3 threads; and the curve that uses them against the one that does not.
 #include <allan/detail/lag1_sums.hpp>
+#include <allan/detail/prefix_sum.hpp>
 #include <allan/parallel.hpp>
+#include <allan/simd.hpp>
 #include <allan/variance.hpp>
 
 #include "support/random.hpp"
@@ -13,7 +15,9 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -107,6 +111,68 @@ TEST(Lag1WhileSumming, CurveAgreesWithTheListedGridThatDoesNotUseIt) {
             alphas.push_back(octave.points[j].alpha);
         }
         EXPECT_NE(alphas.front(), alphas[ms.size() / 2]) << "the series should change type along τ";
+    }
+}
+
+// The block lower bound of the modified sums made from the chunks' moments (Q at the multiples of the chunk only)
+// against its definition computed directly: for blocks [a, b) of whole chunks, (Σ_{[a,b)} t_j)²/(b − a) summed, with
+// t_j from double-double prefix sums of the finished phase. Never above it (the rounding is subtracted), within 1e-4
+// of it (the rigorous rounding bound of Q, ~N^3.5 on the random walk, is ~1e-5 of its block sums there), the same
+// bits on 1 to 3 threads, on every SIMD path, and 0 at the m that are not multiples of the chunk. On white, random-walk and offset-and-drift rate data (the last two make Q large).
+TEST(Lag1WhileSumming, ModifiedBoundFromTheChunksIsItsDefinition) {
+    constexpr std::int64_t stride = allan::detail::Lag1Pass<double>::chunk;
+    const std::int64_t n = 9 * allan::detail::samples_per_block - 1;
+    Eigen::VectorXd walk = allan::test::gaussian_white(n, 31), drifting = allan::test::gaussian_white(n, 37);
+    for (std::int64_t k = 1; k < n; ++k) walk(k) += walk(k - 1);
+    for (std::int64_t k = 0; k < n; ++k) drifting(k) += 3e4 + 1e-4 * static_cast<double>(k);
+    const std::pair<const char*, Eigen::VectorXd> inputs[] = {
+        {"white", allan::test::gaussian_white(n, 29)}, {"random walk", walk}, {"offset and drift", drifting}};
+    for (const auto& [name, y] : inputs) {
+        // On each SIMD path the machine has (the chunks' moments), then on 2 and 3 threads.
+        const std::vector<allan::SimdPath> paths = allan::available_simd_paths();
+        std::vector<std::shared_ptr<const allan::detail::ModifiedSumLowerBound>> bounds(paths.size() + 2);
+        for (std::size_t run = 0; run < bounds.size(); ++run) {
+            const allan::ScopedSimdPath path(paths[std::min(run, paths.size() - 1)]);
+            const allan::ScopedThreads scoped(run < paths.size() ? 1u : static_cast<unsigned>(run - paths.size() + 2));
+            allan::detail::Lag1WhileSumming<double> early(powers_of_two_up_to(1024), 30);
+            allan::detail::make_phase_series<double>(y, 1.0, DataKind::rate, allan::GapOptions::strict(), &early);
+            bounds[run] = early.modified_bound();
+            ASSERT_TRUE(bounds[run]);
+            EXPECT_EQ(bounds[run]->stride(), stride);
+        }
+        const auto s = allan::detail::make_phase_series<double>(y, 1.0, DataKind::rate);
+        const allan::detail::PrefixSum<double> prefix(s.x.data(), s.points());
+        auto t = [&](std::int64_t j, std::int64_t m) {
+            return prefix.range(j + 2 * m, j + 3 * m) - 2.0 * prefix.range(j + m, j + 2 * m) + prefix.range(j, j + m);
+        };
+        for (std::int64_t m : {stride, 2 * stride, 3 * stride, 4 * stride, 5 * stride}) {
+            // Blocks of whole chunks up to the last chunk boundary whose + 3m is at most N_x + 1.
+            const std::int64_t last = (s.points() + 1) / stride * stride - 3 * m;
+            std::vector<double> terms(static_cast<std::size_t>(last));
+            for (std::int64_t j = 0; j < last; ++j) terms[static_cast<std::size_t>(j)] = t(j, m);
+            for (std::int64_t block : {stride, m / 2 / stride * stride + stride, m, 3 * m + 5}) {
+                SCOPED_TRACE(std::string(name) + ", m = " + std::to_string(m) + ", block " + std::to_string(block));
+                const std::int64_t whole = (block + stride - 1) / stride * stride;
+                double definition = 0;
+                for (std::int64_t a = 0; a < last; a += whole) {
+                    const std::int64_t b = std::min(a + whole, last);
+                    double sum = 0;
+                    for (std::int64_t j = a; j < b; ++j) sum += terms[static_cast<std::size_t>(j)];
+                    definition += sum * sum / static_cast<double>(b - a);
+                }
+                for (std::size_t run = 0; run < bounds.size(); ++run) {
+                    const double bound = (*bounds[run])(m, block);
+                    EXPECT_LE(bound, definition) << "run " << run;
+                    EXPECT_GT(bound, (1.0 - 1e-4) * definition) << "run " << run;
+                }
+                // Threads change nothing: the last path's bound at 1, 2 and 3 threads.
+                for (std::size_t run = paths.size(); run < bounds.size(); ++run)
+                    EXPECT_EQ((*bounds[run])(m, block), (*bounds[paths.size() - 1])(m, block));
+            }
+        }
+        EXPECT_EQ((*bounds[0])(stride - 1, stride), 0.0);
+        EXPECT_EQ((*bounds[0])(stride + 1000, 1), 0.0);
+        EXPECT_EQ((*bounds[0])(16 * stride, stride), 0.0);  // 3m beyond the series: no terms
     }
 }
 

@@ -1,6 +1,7 @@
 // Noise identification (noise_id.hpp) on simulated power-law noise of known type, and its fallback.
 // Stable32's own α on real data is checked in deviation_test.cpp.
 
+#include <allan/detail/lag1_sums.hpp>
 #include <allan/detail/modified_scan.hpp>
 #include <allan/noise_id.hpp>
 #include <allan/simd.hpp>
@@ -292,6 +293,48 @@ TEST(NoiseIdRn, AllTauCurveDoesNotDependOnTheThreadCount) {
             ++checked;
         }
         EXPECT_GT(checked, 300) << "input " << input;
+    }
+}
+
+// The block lower bound made with the phase (Lag1WhileSumming: Q at the multiples of its chunk), which the default
+// octave curve of rate data uses for B1's R(n) test at the largest m: wherever it gives a verdict, the verdict of
+// the exact sums, for the five types (PM types as rate data: the differences of the phase) at every multiple of the
+// chunk in the B1 region, over 8 seeds; and on white FM it settles most of them without a scan.
+TEST(NoiseIdRn, BoundMadeWithThePhaseGivesTheExactVerdict) {
+    constexpr std::int64_t stride = allan::detail::Lag1Pass<double>::chunk;
+    constexpr Eigen::Index n = 20 * stride;
+    auto differences = [](const Eigen::VectorXd& x) -> Eigen::VectorXd { return x.tail(x.size() - 1) - x.head(x.size() - 1); };
+    const char* types[] = {"white PM", "flicker PM", "white FM", "flicker FM", "random-walk FM"};
+    for (const std::string type : types) {
+        int decided = 0, asked = 0, by_bound = 0;
+        for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+            Eigen::VectorXd y = type.find("flicker") == 0 ? allan::simulate(allan::FlickerNoise{1.0}, 1.0, n + 1, seed)
+                                                          : gaussian_white(n + 1, seed);
+            if (type == "random-walk FM") y = cumulative(y);
+            if (type.find("PM") != std::string::npos) y = differences(y);
+            allan::detail::Lag1WhileSumming<double> early({1, 2, 4}, allan::detail::lag1_min_points);
+            const auto s = allan::detail::make_phase_series<double>(y, 1.0, DataKind::rate, allan::GapOptions::strict(), &early);
+            ASSERT_TRUE(early.modified_bound());
+            allan::detail::NoiseIdContext<double> context(s);
+            for (std::int64_t m = stride; (s.points() - 1) / m >= allan::detail::b1_min_clusters; m += stride) {
+                if (allan::detail::decimated_values(s, m) >= allan::detail::lag1_min_points) continue;
+                const auto adev = context.overlapping_avar_terms(m);
+                const int exact = allan::detail::rn_alpha_exact(context, m, adev);
+                const int bounded = allan::detail::rn_alpha_fast(s, m, adev, -1, early.modified_bound().get());
+                ++asked;
+                if (bounded == allan::detail::NoiseIdContext<double>::rn_undecided) continue;
+                ++decided;
+                ASSERT_EQ(bounded, exact) << type << ", seed " << seed << ", m = " << m;
+                const std::int64_t total = s.points() - 3 * m + 1;
+                by_bound += (*early.modified_bound())(m, m / 4) >= allan::detail::rn_stop_sum(m, total, adev) ? 1 : 0;
+            }
+        }
+        SCOPED_TRACE(type);
+        EXPECT_EQ(asked, 8 * 4);  // m = 1, 2, 3, 4 chunks
+        EXPECT_GE(decided, asked - 1);
+        if (type == "white FM") {
+            EXPECT_GE(by_bound, asked * 9 / 10);
+        }
     }
 }
 

@@ -227,6 +227,9 @@ public:
     void adopt_lag1(const std::vector<std::int64_t>& ms, int order, const std::vector<Lag1Sums<Acc>>& sums) {
         for (std::size_t j = 0; j < ms.size(); ++j) lag1_[{ms[j], order}] = sums[j];
     }
+    /// The block lower bound of the modified sums made while the phase was written (Lag1WhileSumming), or null.
+    void adopt_modified_bound(std::shared_ptr<const ModifiedSumLowerBound> bound) { modified_bound_ = std::move(bound); }
+    const std::shared_ptr<const ModifiedSumLowerBound>& modified_bound() const { return modified_bound_; }
     /// ρ = r1/(1 + r1) of the order-d series at m, from the prepared sums.
     double rho(std::int64_t m, int order) const {
         const double r1 = lag1_from_sums(lag1_.at({m, order}));
@@ -311,6 +314,7 @@ private:
     std::unique_ptr<PrefixSum<Acc>> prefix_;
     std::map<std::int64_t, NoiseId> rungs_;
     std::map<std::pair<std::int64_t, int>, Lag1Sums<Acc>> lag1_;
+    std::shared_ptr<const ModifiedSumLowerBound> modified_bound_;
     std::map<std::int64_t, TermSum<Acc>> avar_, mvar_;
     std::map<std::int64_t, B1> b1_;
     std::map<std::int64_t, int> rn_;
@@ -446,7 +450,8 @@ int rn_alpha(NoiseIdContext<Acc>& context, std::int64_t m, bool overlapping, con
     if (const int* known = context.rn_alpha(m, overlapping)) return *known;
     int alpha = NoiseIdContext<Acc>::rn_undecided;
     if constexpr (std::is_same_v<Acc, double>)
-        if (!context.series().has_gaps()) alpha = rn_alpha_fast(context.series(), m, adev_terms);
+        if (!context.series().has_gaps())
+            alpha = rn_alpha_fast(context.series(), m, adev_terms, -1, context.modified_bound().get());
     if (alpha == NoiseIdContext<Acc>::rn_undecided) alpha = rn_alpha_exact(context, m, adev_terms);
     context.remember_rn_alpha(m, overlapping, alpha);
     return alpha;
@@ -536,6 +541,7 @@ void prepare_noise_id(NoiseIdContext<Acc>& context, const std::vector<std::int64
         const double max_abs_x = many ? ConstMap<double>(s.x.data(), s.points()).cwiseAbs().maxCoeff() : -1.0;
         std::shared_ptr<const ModifiedSumLowerBound> lower;
         if (many && s.points() <= (std::int64_t(1) << 22)) lower = std::make_shared<const ModifiedSumLowerBound>(s);
+        if (!lower) lower = context.modified_bound();  // the one made with the phase: the multiples of its stride
         tasks = context.rn_tasks(pm, overlapping, [&s, max_abs_x, lower](std::int64_t m, const TermSum<double>& adev_terms) {
             return rn_alpha_fast(s, m, adev_terms, max_abs_x, lower.get());
         });

@@ -1,5 +1,6 @@
 // The modified-variance scan of <allan/detail/modified_scan.hpp>, with its AVX2 loop.
 
+#include <allan/detail/compensated_sum.hpp>
 #include <allan/detail/modified_scan.hpp>
 
 #include <algorithm>
@@ -168,6 +169,137 @@ ModifiedScan modified_scan_sum(const PhaseSeries<double>& s, std::int64_t m,
     out.sum = r.squares;
     out.relative_error = bound();
     return out;
+}
+
+namespace modified_scan {
+
+inline PhaseChunkMoments chunk_moments_portable(const double* x, std::int64_t count, double top) {
+    PhaseChunkMoments out;
+    for (std::int64_t l = 0; l < count; ++l) {
+        out.sum += x[l];
+        out.weighted += (top - static_cast<double>(l)) * x[l];
+        out.magnitude += std::abs(x[l]);
+    }
+    return out;
+}
+
+#if ALLAN_SIMD_X86
+__attribute__((target("avx2,fma"))) PhaseChunkMoments chunk_moments_avx2(const double* x, std::int64_t count, double top) {
+    const __m256d sign = _mm256_set1_pd(-0.0), down = _mm256_set1_pd(-8.0);
+    __m256d w0 = _mm256_set_pd(top - 3, top - 2, top - 1, top), w1 = _mm256_add_pd(w0, _mm256_set1_pd(-4.0));
+    __m256d s0 = _mm256_setzero_pd(), s1 = s0, ws0 = s0, ws1 = s0, a0 = s0, a1 = s0;
+    std::int64_t l = 0;
+    for (; l + 8 <= count; l += 8) {  // the weights stay exact integers
+        const __m256d u = _mm256_loadu_pd(x + l), v = _mm256_loadu_pd(x + l + 4);
+        s0 = _mm256_add_pd(s0, u);
+        s1 = _mm256_add_pd(s1, v);
+        ws0 = _mm256_fmadd_pd(w0, u, ws0);
+        ws1 = _mm256_fmadd_pd(w1, v, ws1);
+        a0 = _mm256_add_pd(a0, _mm256_andnot_pd(sign, u));
+        a1 = _mm256_add_pd(a1, _mm256_andnot_pd(sign, v));
+        w0 = _mm256_add_pd(w0, down);
+        w1 = _mm256_add_pd(w1, down);
+    }
+    alignas(32) double lane[3][4];  // (a lambda would not inherit the target)
+    _mm256_store_pd(lane[0], _mm256_add_pd(s0, s1));
+    _mm256_store_pd(lane[1], _mm256_add_pd(ws0, ws1));
+    _mm256_store_pd(lane[2], _mm256_add_pd(a0, a1));
+    double total[3];
+    for (int i = 0; i < 3; ++i) total[i] = (lane[i][0] + lane[i][1]) + (lane[i][2] + lane[i][3]);
+    PhaseChunkMoments out{total[0], total[1], total[2]};
+    const PhaseChunkMoments rest = chunk_moments_portable(x + l, count - l, top - static_cast<double>(l));
+    out.sum += rest.sum, out.weighted += rest.weighted, out.magnitude += rest.magnitude;
+    return out;
+}
+#endif
+
+}  // namespace modified_scan
+
+PhaseChunkMoments phase_chunk_moments(const double* x, std::int64_t count, double top) {
+#if ALLAN_SIMD_X86
+    if (simd_path() != SimdPath::portable) return modified_scan::chunk_moments_avx2(x, count, top);
+#endif
+    return modified_scan::chunk_moments_portable(x, count, top);
+}
+
+ModifiedSumLowerBound::ModifiedSumLowerBound(const PhaseSeries<double>& s) : q_(static_cast<std::size_t>(s.points() + 2)) {
+    constexpr double u = std::numeric_limits<double>::epsilon() / 2;
+    const double* x = s.x.data();
+    const std::int64_t n = s.points();
+    // P and Q as hi + lo; TwoSum's error terms are exact, so the only roundings are those of the lo parts,
+    // each at most u·|lo| (Higham 2002, §4.3), and Q inherits the error of every P it adds.
+    double p_hi = 0, p_lo = 0, q_hi = 0, q_lo = 0, p_error = 0, q_error = 0;
+    q_[0] = 0;
+    for (std::int64_t k = 0; k <= n; ++k) {
+        // Q_{k+1} = Q_k + P_k
+        neumaier_add(q_hi, q_lo, p_hi);
+        const double q_lo_mid = q_lo;
+        q_lo += p_lo;
+        q_error += p_error + u * (std::abs(q_lo_mid) + std::abs(q_lo));
+        q_[static_cast<std::size_t>(k + 1)] = q_hi + q_lo;
+        if (k == n) break;
+        // P_{k+1} = P_k + x_k
+        neumaier_add(p_hi, p_lo, x[k]);
+        p_error += u * std::abs(p_lo);
+    }
+    // The bound's own sums of non-negative terms err by at most n·u relative: doubling covers them.
+    q_error_ = 2.0 * q_error;
+}
+
+ModifiedSumLowerBound::ModifiedSumLowerBound(std::int64_t points, std::int64_t stride,
+                                             const std::vector<PhaseChunkMoments>& chunks)
+    : q_(static_cast<std::size_t>((points + 1) / stride + 1)), stride_(stride) {
+    constexpr double u = std::numeric_limits<double>::epsilon() / 2;
+    const std::int64_t steps = (points + 1) / stride;  // Q_{(k+1)·stride} needs x up to (k+1)·stride − 2 <= points − 1
+    if (static_cast<std::int64_t>(chunks.size()) < steps) throw_invalid_argument("too few chunk moments for the bound");
+    const double g = static_cast<double>(stride);
+    // Q_{(k+1)s} = Q_{ks} + s·P_{ks} + Σ_{l<s} (s − 1 − l)·x_{ks+l} and P_{(k+1)s} = P_{ks} + Σ_{l<s} x_{ks+l}, in
+    // double-double as above; s·P is exact (s a power of two). A chunk's sums of n terms in any order err by at
+    // most γ_n ≈ n·u times the sum of their magnitudes (Higham 2002, §4.2), products included.
+    double p_hi = 0, p_lo = 0, q_hi = 0, q_lo = 0, p_error = 0, q_error = 0;
+    q_[0] = 0;
+    for (std::int64_t k = 0; k < steps; ++k) {
+        const PhaseChunkMoments& c = chunks[static_cast<std::size_t>(k)];
+        const double gamma = 1.01 * (g + 1.0) * u;
+        neumaier_add(q_hi, q_lo, g * p_hi);
+        const double lo_1 = q_lo;
+        q_lo += g * p_lo;
+        const double lo_2 = q_lo;
+        neumaier_add(q_hi, q_lo, c.weighted);
+        q_error += g * p_error + gamma * (g - 1.0) * c.magnitude + u * (std::abs(lo_1) + std::abs(lo_2) + std::abs(q_lo));
+        q_[static_cast<std::size_t>(k + 1)] = q_hi + q_lo;
+        neumaier_add(p_hi, p_lo, c.sum);
+        p_error += gamma * c.magnitude + u * std::abs(p_lo);
+    }
+    q_error_ = 2.0 * q_error;
+}
+
+double ModifiedSumLowerBound::operator()(std::int64_t m, std::int64_t block) const {
+    constexpr double u = std::numeric_limits<double>::epsilon() / 2;
+    if (m < 1 || m % stride_ != 0) return 0;
+    // The last block ends where its end + 3m is the last k·stride held (every term up to there when stride is 1).
+    const std::int64_t last = (static_cast<std::int64_t>(q_.size()) - 1) * stride_ - 3 * m;
+    if (last <= 0) return 0;
+    block = (std::max<std::int64_t>(block, 1) + stride_ - 1) / stride_ * stride_;
+    const double* q = q_.data();
+    auto at = [q, this](std::int64_t k) { return q[k / stride_]; };
+    double bound = 0;
+    std::int64_t blocks = 0;
+    for (std::int64_t a = 0; a < last; a += block, ++blocks) {
+        const std::int64_t b = std::min(a + block, last);
+        const double qa0 = at(a), qa1 = at(a + m), qa2 = at(a + 2 * m), qa3 = at(a + 3 * m);
+        const double qb0 = at(b), qb1 = at(b + m), qb2 = at(b + 2 * m), qb3 = at(b + 3 * m);
+        const double sum = ((qb3 - qa3) - (qb0 - qa0)) + 3.0 * ((qb1 - qa1) - (qb2 - qa2));
+        // |sum − Σ_{[a,b)} t|: the entries' bounds (16 = Σ 2|w_c|), their last rounding and the arithmetic
+        // here (5u of the weighted magnitudes), with a little to spare for this line's own rounding.
+        const double magnitude = (std::abs(qb0) + std::abs(qa0) + std::abs(qb3) + std::abs(qa3)) +
+                                 3.0 * ((std::abs(qb1) + std::abs(qa1)) + (std::abs(qb2) + std::abs(qa2)));
+        const double error = 16.5 * q_error_ + 6.5 * u * magnitude;
+        const double v = std::abs(sum) - error;
+        if (v > 0) bound += v * v / static_cast<double>(b - a);
+    }
+    // v, its square, the division and the sum each round up by at most u per operation and per term.
+    return bound * (1.0 - 4.0 * static_cast<double>(blocks + 8) * u);
 }
 
 }  // namespace allan::detail

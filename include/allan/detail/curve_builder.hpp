@@ -91,6 +91,7 @@ BasicCurve<Scalar> curve_of_phase(Statistic stat, const PhaseSeries<typename Sca
     if (stat == Statistic::totdev) reflected = reflect_both_ends(s);
     NoiseIdContext<Acc> noise_context(s);
     noise_context.adopt_lag1(early_lag1.cluster_sizes(), 0, early_lag1.sums());
+    noise_context.adopt_modified_bound(early_lag1.modified_bound());
     if (identifies) {
         // The kernel's overlapping Allan sums serve the B1 fallback; the lag-1 sums of every m in one pass.
         if (all_at_once && stat == Statistic::oadev)

@@ -11,6 +11,7 @@
 /// eq. 2) follows from them and the last term. Orders are computed only for the m that still need them.
 
 #include <allan/curve.hpp>
+#include <allan/detail/modified_scan.hpp>
 #include <allan/detail/phase_series.hpp>
 #include <allan/parallel.hpp>
 #include <allan/simd.hpp>
@@ -19,6 +20,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <type_traits>
 #include <utility>
@@ -291,7 +293,9 @@ private:
 /// `min_values` values, computed while make_phase_series writes the phase of gap-free rate data
 /// (PhaseObserver): each chunk as soon as the points it reads are written, still in cache, instead of in a
 /// later pass that reads the whole phase from memory again. The same Lag1Pass, so the same bits as
-/// lag1_sums(s, cluster_sizes(), 0).
+/// lag1_sums(s, cluster_sizes(), 0). On double, each chunk's moments too, for the block lower bound of the
+/// modified sums at the multiples of the chunk (modified_scan.hpp), which settles B1's white-FM verdicts
+/// at the largest m without their scans.
 template <class Acc>
 class Lag1WhileSumming : public PhaseObserver<Acc> {
 public:
@@ -306,30 +310,49 @@ public:
         std::sort(ms_.begin(), ms_.end());
         ms_.erase(std::unique(ms_.begin(), ms_.end()), ms_.end());
         blocks_ = (s.samples + samples_per_block - 1) / samples_per_block;
-        if (!ms_.empty()) pass_.emplace(s, ms_, 0);
+        if (ms_.empty()) return;
+        pass_.emplace(s, ms_, 0);
+        series_ = &s;
+        if constexpr (std::is_same_v<Acc, double>) moments_.resize(static_cast<std::size_t>(pass_->tasks()));
     }
     // Block b's chunks read points up to 2·chunk past the block, which block b + 1 holds.
     void block_ready(std::int64_t block) override {
         if (!pass_) return;
         constexpr std::int64_t per_block = samples_per_block / Lag1Pass<Acc>::chunk;
         const std::int64_t end = block + 1 == blocks_ ? pass_->tasks() : std::min((block + 1) * per_block, pass_->tasks());
-        for (std::int64_t c = block * per_block; c < end; ++c) pass_->run(c);
+        for (std::int64_t c = block * per_block; c < end; ++c) {
+            pass_->run(c);
+            if constexpr (std::is_same_v<Acc, double>) {
+                constexpr std::int64_t chunk = Lag1Pass<Acc>::chunk;
+                const std::int64_t first = c * chunk;
+                moments_[static_cast<std::size_t>(c)] =
+                    phase_chunk_moments(series_->x.data() + first, std::min(chunk, series_->points() - first), chunk - 1);
+            }
+        }
     }
     void end() override {
         if (!pass_) return;
         sums_ = pass_->sums();
-        pass_.reset();  // it refers to the series, which is about to move
+        if constexpr (std::is_same_v<Acc, double>)
+            bound_ = std::make_shared<const ModifiedSumLowerBound>(series_->points(), Lag1Pass<Acc>::chunk, moments_);
+        pass_.reset();  // it and series_ refer to the series, which is about to move
+        series_ = nullptr;
     }
     /// The m computed (empty for phase data or a series with gaps) and their sums.
     const std::vector<std::int64_t>& cluster_sizes() const { return ms_; }
     const std::vector<Lag1Sums<Acc>>& sums() const { return sums_; }
+    /// The block lower bound of the modified sums at the multiples of Lag1Pass's chunk (double only; else null).
+    const std::shared_ptr<const ModifiedSumLowerBound>& modified_bound() const { return bound_; }
 
 private:
     static_assert(samples_per_block % Lag1Pass<Acc>::chunk == 0 && samples_per_block >= 2 * Lag1Pass<Acc>::chunk);
     std::vector<std::int64_t> candidates_, ms_;
     std::int64_t min_values_, blocks_ = 0;
     std::optional<Lag1Pass<Acc>> pass_;
+    const PhaseSeries<Acc>* series_ = nullptr;
     std::vector<Lag1Sums<Acc>> sums_;
+    std::vector<PhaseChunkMoments> moments_;
+    std::shared_ptr<const ModifiedSumLowerBound> bound_;
 };
 
 /// The sums of order `order` for each m of `ms` (each with at least 2 values of that order), in one pass

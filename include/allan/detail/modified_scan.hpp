@@ -12,17 +12,12 @@
 /// The result carries a bound of its relative error (from the magnitudes the loop saw), which
 /// the caller uses to tell when the fast value decides a comparison exactly and when to ask the exact sum.
 
-#include <allan/detail/compensated_sum.hpp>
 #include <allan/detail/phase_series.hpp>
 #include <allan/detail/work_buffer.hpp>
-#include <allan/simd.hpp>
 
-#include <Eigen/Core>
-
-#include <algorithm>
-#include <cmath>
 #include <cstdint>
 #include <limits>
+#include <vector>
 
 namespace allan::detail {
 
@@ -48,6 +43,16 @@ ModifiedScan modified_scan_sum(const PhaseSeries<double>& s, std::int64_t m,
                                       double stop_at = std::numeric_limits<double>::infinity(), bool portable = false,
                                       double max_abs_x = -1);
 
+/// What the block lower bound needs of one chunk of the phase, x_0 … x_{count−1} of the chunk: Σx_l, Σ(top − l)·x_l
+/// and Σ|x_l| (phase_chunk_moments).
+struct PhaseChunkMoments {
+    double sum = 0, weighted = 0, magnitude = 0;
+};
+
+/// The moments of `count` phase points from x with the weights top − l (AVX2 where the machine has it; the
+/// paths differ in rounding only, which the bound's error terms cover).
+PhaseChunkMoments phase_chunk_moments(const double* x, std::int64_t count, double top);
+
 /// Lower bounds of Σ_{j<total} t_j² at any m from second prefix sums, at a cost of four lookups per block of terms
 /// instead of one step per term: the R(n) test's white-FM verdict (Σt² above a stop value) needs only a lower
 /// bound, and a thousand-fold cheaper one decides most m of an all-τ grid. With P_k = Σ_{i<k} x_i and
@@ -55,64 +60,28 @@ ModifiedScan modified_scan_sum(const PhaseSeries<double>& s, std::int64_t m,
 /// Σ_c w_c (Q_{b+cm} − Q_{a+cm}) with w = (−1, 3, −3, 1), and Cauchy–Schwarz gives Σ_{[a,b)} t² >= (Σ_{[a,b)} t)²/(b − a).
 /// t changes by a step of a single term's size per j, so over blocks of m/4 terms the bound keeps most of the sum
 /// wherever t is smooth (FM noise); where it is not (PM noise) the bound is weak and the caller scans.
+/// Q is held at every k (from the series) or at the multiples of a stride only (from the moments of the chunks the
+/// lag-1 pass read while the phase was written: no pass of its own); then only the m that are multiples of the
+/// stride are bounded, in blocks of whole strides: the octave grid's large m, where B1 decides.
 class ModifiedSumLowerBound {
 public:
     /// Q_0 … Q_{N_x+1} of the series, in double rounded from double-double sums (Neumaier), with a bound of their
     /// rounding: |q_k − Q_k| <= q_error_ + u·|q_k| (u = ε/2).
-    explicit ModifiedSumLowerBound(const PhaseSeries<double>& s) : q_(static_cast<std::size_t>(s.points() + 2)) {
-        constexpr double u = std::numeric_limits<double>::epsilon() / 2;
-        const double* x = s.x.data();
-        const std::int64_t n = s.points();
-        // P and Q as hi + lo; TwoSum's error terms are exact, so the only roundings are those of the lo parts,
-        // each at most u·|lo| (Higham 2002, §4.3), and Q inherits the error of every P it adds.
-        double p_hi = 0, p_lo = 0, q_hi = 0, q_lo = 0, p_error = 0, q_error = 0;
-        q_[0] = 0;
-        for (std::int64_t k = 0; k <= n; ++k) {
-            // Q_{k+1} = Q_k + P_k
-            neumaier_add(q_hi, q_lo, p_hi);
-            const double q_lo_mid = q_lo;
-            q_lo += p_lo;
-            q_error += p_error + u * (std::abs(q_lo_mid) + std::abs(q_lo));
-            q_[static_cast<std::size_t>(k + 1)] = q_hi + q_lo;
-            if (k == n) break;
-            // P_{k+1} = P_k + x_k
-            neumaier_add(p_hi, p_lo, x[k]);
-            p_error += u * std::abs(p_lo);
-        }
-        // The bound's own sums of non-negative terms err by at most n·u relative: doubling covers them.
-        q_error_ = 2.0 * q_error;
-    }
+    explicit ModifiedSumLowerBound(const PhaseSeries<double>& s);
+
+    /// Q_{k·stride} for k·stride <= points + 1 from the moments of chunks of `stride` points (chunk c holds
+    /// x_{c·stride} …, its weights top = stride − 1), with the same bound of their rounding. `stride`: a power of two.
+    ModifiedSumLowerBound(std::int64_t points, std::int64_t stride, const std::vector<PhaseChunkMoments>& chunks);
 
     /// A value <= Σ_{j<total} t_j² at m, rounding included (total = N_x − 3m + 1 terms), from blocks of `block`
-    /// terms; 0 when there are no terms.
-    double operator()(std::int64_t m, std::int64_t block) const {
-        constexpr double u = std::numeric_limits<double>::epsilon() / 2;
-        const std::int64_t total = static_cast<std::int64_t>(q_.size()) - 1 - 3 * m;
-        if (m < 1 || total <= 0) return 0;
-        block = std::max<std::int64_t>(block, 1);
-        const double* q = q_.data();
-        double bound = 0;
-        std::int64_t blocks = 0;
-        for (std::int64_t a = 0; a < total; a += block, ++blocks) {
-            const std::int64_t b = std::min(a + block, total);
-            const double d0 = q[b] - q[a], d1 = q[b + m] - q[a + m], d2 = q[b + 2 * m] - q[a + 2 * m],
-                         d3 = q[b + 3 * m] - q[a + 3 * m];
-            const double sum = (d3 - d0) + 3.0 * (d1 - d2);
-            // |sum − Σ_{[a,b)} t|: the entries' bounds (16 = Σ 2|w_c|), their last rounding and the arithmetic
-            // here (5u of the weighted magnitudes), with a little to spare for this line's own rounding.
-            const double magnitude = (std::abs(q[b]) + std::abs(q[a]) + std::abs(q[b + 3 * m]) + std::abs(q[a + 3 * m])) +
-                                     3.0 * ((std::abs(q[b + m]) + std::abs(q[a + m])) +
-                                            (std::abs(q[b + 2 * m]) + std::abs(q[a + 2 * m])));
-            const double error = 16.5 * q_error_ + 6.5 * u * magnitude;
-            const double v = std::abs(sum) - error;
-            if (v > 0) bound += v * v / static_cast<double>(b - a);
-        }
-        // v, its square, the division and the sum each round up by at most u per operation and per term.
-        return bound * (1.0 - 4.0 * static_cast<double>(blocks + 8) * u);
-    }
+    /// terms (rounded up to whole strides); 0 when there are no terms or m is not a multiple of the stride.
+    double operator()(std::int64_t m, std::int64_t block) const;
+
+    std::int64_t stride() const { return stride_; }
 
 private:
-    WorkBuffer<double> q_;
+    WorkBuffer<double> q_;  // Q at 0, stride, 2·stride, …
+    std::int64_t stride_ = 1;
     double q_error_ = 0;
 };
 
