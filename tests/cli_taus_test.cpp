@@ -470,14 +470,19 @@ TEST(CliTaus, AnalyzeRefusesAStatisticWithoutModelCurvesAndSkipsLikeDev) {
 }
 
 // --taus all says how long it would take and refuses above a minute unless --force.
-// 2e6 samples of oadev are N²/4 = 1e12 terms, hours on any machine; 3e4 samples of mtotdev, O(N³), too.
+// 1e7 samples of oadev are N²/4 = 2.5e13 terms, an hour or more on any machine (2e6 took 58 s on a 2-core
+// machine of 2026); 3e4 samples of mtotdev, O(N³), too.
 TEST(CliTaus, AllTausEstimatesItsCostAndRefusesALongRunUnlessForced) {
-    const std::string big = write_series("all_taus_big.txt", gaussian_white(2000000, 3));
+    const Eigen::VectorXd values = gaussian_white(10000000, 3);
+    const std::string big_path = scratch_path("all_taus_big.f64");
+    std::ofstream(big_path, std::ios::binary)
+        .write(reinterpret_cast<const char*>(values.data()), static_cast<std::streamsize>(values.size() * sizeof(double)));
+    const std::string big = "'" + big_path + "'";
     const CommandResult r = run_allan("dev --input " + big + " --taus all");
     EXPECT_NE(r.status, 0);
     EXPECT_EQ(r.out, "");
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-    EXPECT_NE(r.err.find("--taus all: every m from 1 to 1000000 of oadev for 2000000 samples would take about"),
+    EXPECT_NE(r.err.find("--taus all: every m from 1 to 5000000 of oadev for 10000000 samples would take about"),
               std::string::npos) << r.err;
     EXPECT_NE(r.err.find("or add --force"), std::string::npos) << r.err;
     const std::string cubic = write_series("all_taus_cubic.txt", gaussian_white(30000, 4));

@@ -409,8 +409,8 @@ void run_analyze(const AnalyzeOptions& o) {
     const SolutionErrors read = read_solution_errors(o.solution);
     const double tau0 = read.errors.grid.tau0;
     const TauGrid grid = tau_grid(o.taus, tau0);
-    guard_all_taus(o.taus, parse_statistic(o.stat), static_cast<std::int64_t>(read.errors.e.size()), [&](const TauGrid& sample) {
-        statistic_curve(parse_statistic(o.stat), read.errors.e, tau0, sample, DataKind::rate, IntervalOptions::at(o.ci),
+    guard_all_taus(o.taus, parse_statistic(o.stat), static_cast<std::int64_t>(read.errors.e.size()), [&](const TauGrid& sample, std::int64_t first) {
+        statistic_curve(parse_statistic(o.stat), read.errors.e.head(first), tau0, sample, DataKind::rate, IntervalOptions::at(o.ci),
                         gap_options(o.gaps, DataKind::rate));
     });
     std::vector<AxisAnalysis> axes;

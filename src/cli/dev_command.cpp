@@ -77,7 +77,7 @@ Curve compute(const DevOptions& o, NamedSeries& series, const TauGrid& grid, con
     filled = apply_fill(o.gaps, kind, series.values);
     const Eigen::Ref<const Eigen::VectorXd> data = series.samples();
     guard_all_taus(o.taus, stat, static_cast<std::int64_t>(data.size()),
-                   [&](const TauGrid& sample) { curve_at(o, stat, data, sample, kind, IntervalOptions::at(o.ci)); });
+                   [&](const TauGrid& sample, std::int64_t first) { curve_at(o, stat, data.head(first), sample, kind, IntervalOptions::at(o.ci)); });
     if (alpha_of_m.empty())
         return curve_at(o, stat, data, grid, kind, o.alpha.empty() ? IntervalOptions::at(o.ci) : IntervalOptions::with_alpha(o.alpha[0], o.ci));
     std::map<int, Curve> by_alpha;

@@ -111,8 +111,8 @@ void run_fit(const FitCommandOptions& o) {
         const TauGrid grid = tau_grid(o.taus, loaded.tau0);  // a list in seconds takes each input's tau0
         for (const NamedSeries& s : loaded.series) {
             const std::string name = inputs.size() > 1 ? input + ":" + s.name : s.name;
-            guard_all_taus(o.taus, stat, static_cast<std::int64_t>(s.values.size()), [&](const TauGrid& sample) {
-                statistic_curve(stat, s.values, loaded.tau0, sample, kind, IntervalOptions{}, gap_options(o.gaps, kind));
+            guard_all_taus(o.taus, stat, static_cast<std::int64_t>(s.values.size()), [&](const TauGrid& sample, std::int64_t first) {
+                statistic_curve(stat, s.values.head(first), loaded.tau0, sample, kind, IntervalOptions{}, gap_options(o.gaps, kind));
             });
             try {
                 Eigen::VectorXd values = s.values;

@@ -42,11 +42,14 @@ void check_taus(const TauChoice& choice);
 /// --strict-taus.
 TauGrid tau_grid(const TauChoice& choice, double tau0);
 
-/// --taus all on `samples` samples of `stat`: estimates the seconds it would take from a timed run of a few
-/// of its m (`run` computes the statistic on a grid) and the work per m (n/m, n or n·m terms), and throws
-/// allan::invalid_argument, saying how long, when that exceeds all_taus_limit_s and --force was not given.
-/// Does nothing for other grids or when the whole curve is cheap.
-void guard_all_taus(const TauChoice& choice, Statistic stat, std::int64_t samples, const std::function<void(const TauGrid&)>& run);
+/// Computes the statistic of the command's series on a grid, from its first `samples` samples only.
+using AllTausRun = std::function<void(const TauGrid& grid, std::int64_t samples)>;
+
+/// --taus all on `samples` samples of `stat`: estimates the seconds it would take from timed runs of the whole
+/// grid on the first samples (`run`) and how the time grows with them, and throws allan::invalid_argument,
+/// saying how long, when that exceeds all_taus_limit_s and --force was not given. Does nothing for other grids
+/// or when the whole curve is cheap.
+void guard_all_taus(const TauChoice& choice, Statistic stat, std::int64_t samples, const AllTausRun& run);
 
 /// The cluster sizes of a list as written (order kept, duplicates kept), e.g. for per-τ values; empty when
 /// --taus is a rule (octave, decade, all, per-decade:K).
