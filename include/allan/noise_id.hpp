@@ -37,9 +37,11 @@
 /// (prepare_noise_id), which stops as soon as its partial sum proves R(n) above both thresholds (white FM)
 /// and otherwise decides wherever R(n) lies farther than 1e-6 from a threshold; the rest (none in 13 000
 /// simulated cases) is decided from the exact sums. So the verdict is the exact sums' verdict at every m
-/// (rn_alpha_fast). With many verdicts (an all-τ grid) a lower bound of the modified sum from second prefix
-/// sums, ~4N/m lookups per m, proves white FM first where it can (all 12 000 B1 points of PM type in 1e5
-/// white FM samples), and only the rest are scanned.
+/// (rn_alpha_fast). A lower bound of the modified sum from second prefix sums, ~4N/m lookups per m, proves
+/// white FM first where it can: with many verdicts (an all-τ grid) from prefix sums at every point (all
+/// 12 000 B1 points of PM type in 1e5 white FM samples), and on the octave grid of rate data from the prefix
+/// sums at the multiples of the lag-1 pass's chunk, made as the phase is written (the largest m, where B1
+/// points to PM by chance: at 1e7 samples a 4e6-term scan). Only the rest are scanned.
 
 #include <allan/curve.hpp>
 #include <allan/detail/lag1_sums.hpp>
