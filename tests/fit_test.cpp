@@ -4,6 +4,7 @@
 
 #include <allan/detail/non_negative_least_squares.hpp>
 #include <allan/fit.hpp>
+#include <allan/fit_check.hpp>
 #include <allan/io/gnss_errors.hpp>
 #include <allan/io/solution_reader.hpp>
 #include <allan/model_spec.hpp>
@@ -88,6 +89,35 @@ TEST(Fit, AutoFindsTheUpAxisStructureInMostSeeds) {
     EXPECT_GE(found, 6) << "white + 2 GM found in " << found << " of " << kSeeds;
 }
 
+// White + flicker + GM (a receiver's U axis: white at short τ, a GM hump, a flicker floor beyond it; the shape
+// of benchmarks/speed_figures.sh's U axis). From the best single term, a flicker floor at the curve's mean level,
+// no single addition lowers the criterion: the short τ's many degrees of freedom hold the flicker up until white
+// noise takes them over, and the GM's start at the worst-explained point (τ0) collapses into white noise. The
+// pair step and the GM starts at each hump find a model that fits: white, the hump's GM, and a floor (flicker,
+// or a short GM standing in for flicker's short-τ part; sometimes a small rw beside). Found here: white within
+// 2 % (2e5 samples: ~0.3 %), a GM within 30 % of the hump's tc and 20 % of its σ, and an acceptable verdict. The
+// single-term search found it in 1 of these 8 seeds (flicker alone in 7, 3× above the data at long τ).
+TEST(Fit, AutoFindsWhiteFlickerAndAGaussMarkovHump) {
+    const Model truth = allan::parse_model("white(N=0.008) + flicker(B=0.002) + gm(tc=300, sigma=0.01)");
+    FitOptions o;
+    o.tau0 = 1.0;
+    int found = 0;
+    for (std::uint64_t seed = 401; seed <= 408; ++seed) {
+        const Curve c = allan::overlapping_avar(allan::simulate(truth, 1.0, 200000, seed), 1.0, TauGrid::per_decade(10));
+        const FitResult r = allan::fit_auto(c, o);
+        bool white = false, hump = false;
+        for (const auto& t : r.model.terms) {
+            if (const auto* w = std::get_if<allan::WhiteNoise>(&t)) white = std::abs(w->N / 0.008 - 1) < 0.02;
+            if (const auto* g = std::get_if<allan::GaussMarkov>(&t))
+                hump = hump || (std::abs(g->tc / 300 - 1) < 0.3 && std::abs(g->sigma / 0.01 - 1) < 0.2);
+        }
+        const allan::FitVerdict v = allan::judge_fit(c, allan::model_curve(r.model, c, 1.0), r.parameters.size(), o.min_edf);
+        EXPECT_TRUE(v.acceptable) << "seed " << seed << ": " << allan::to_string(r.model);
+        found += white && hump && v.acceptable;
+    }
+    EXPECT_GE(found, 6) << "white + the GM hump found in " << found << " of 8";
+}
+
 TEST(Fit, MedianNearTheTruthAndBootstrapSdHonest) {
     FitOptions o;
     o.tau0 = 1.0;
@@ -161,8 +191,9 @@ TEST(Fit, PppTable7StructureFlickerPlusGaussMarkov) {
             sds[i].push_back(r.parameters[i].sd);
         }
     }
-    // fit_auto finds flicker + GM in 25 of 40 seeds (301–340; 27 of 40 with the earlier polar-method normals):
-    // p ≈ 0.62, and P(found <= 2 | 8, 0.62) = 0.04.
+    // fit_auto finds flicker + GM in 22 of 40 seeds (301–340; 25 before the pair step and the GM starts at each
+    // hump, which find structures of lower criterion in 3 more: white + a short GM for flicker's short τ):
+    // p ≈ 0.55, and P(found <= 2 | 8, 0.55) = 0.09.
     EXPECT_GE(found, 3) << "flicker + GM found in " << found << " of " << kSeeds;
     for (std::size_t i = 0; i < 3; ++i) {
         std::sort(estimates[i].begin(), estimates[i].end());

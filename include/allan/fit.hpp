@@ -305,6 +305,16 @@ double criterion(double cost, std::size_t parameters, std::size_t points);
 /// A starting guess for a term added to `current`, read from where the curve most exceeds the current fit.
 Term starting_term(const std::string& type, const Model& current, const std::vector<Point>& points, double tau0);
 
+/// The most starts starting_terms() gives a Gauss–Markov term.
+inline constexpr std::size_t starts_per_hump = 3;
+
+/// The starting guesses fit_auto() tries for a term: starting_term()'s, and for gm and gm2 also one at each
+/// other hump of the unexplained share (of the curve itself, with no model yet), the highest first, each a
+/// decade or more from the others, up to starts_per_hump. A single start at the worst-explained point fails
+/// when an early term (a flicker floor) has absorbed the hump: white + flicker + GM data then ended as
+/// flicker alone, the GM's start at τ0 collapsing into white noise.
+std::vector<Term> starting_terms(const std::string& type, const Model& current, const std::vector<Point>& points, double tau0);
+
 /// Whether the curve's Allan deviation is clearly steeper than `limit` somewhere: some pair of points two
 /// octaves or more apart whose slope passes `limit` by more than 0.1 (read_off.hpp's slope tolerance) and by
 /// more than 3 sd (the sd from the points' log-variance sd; 3, not 2, because some 40 pairs are tried).
@@ -377,11 +387,14 @@ void first_accepted(std::size_t count, Try&& try_one, Judge&& judge) {
 /// adding at each step the term (white, flicker, rw, one more GM up to FitOptions::max_gm; gm2, ramp and quant only where
 /// the curve shows their slopes, CandidateGate; quant also for quantised data, FitOptions::quantum) that
 /// lowers the criterion cost + ln(points)·parameters (BIC-like; the cost is a χ² of correlated points, so
-/// the penalty is deliberately strong), until no addition lowers it; a term that ends at the edge of its
-/// identifiable range is replaced by the term it degenerates to (white below 2τ0; beyond the span a random
-/// walk for a GM, a ramp for a gm2 — judged at a gm2's peak τ) and the structure refitted; then a backward pass drops any term whose removal does not raise the
-/// criterion, and an exchange pass replaces any term by another candidate where that lowers the criterion.
-/// The result is fitted as fit() does.
+/// the penalty is deliberately strong), each GM from each of its starts (starting_terms), until no addition
+/// lowers it, and then the pair of additions that does, if any (and single steps again); a term that ends at
+/// the edge of its identifiable range is replaced by the term it degenerates to (white below 2τ0; beyond the
+/// span a random walk for a GM, a ramp for a gm2 — judged at a gm2's peak τ) and the structure refitted; then a
+/// backward pass drops any term whose removal does not raise the criterion, and an exchange pass replaces any
+/// term by another candidate (a GM by a GM from another start) where that lowers the criterion by more than
+/// 1e-3. The result's terms are put in the order of the candidate types (white, flicker, rw, quant, ramp, gm,
+/// gm2) and fitted as fit() does.
 FitResult fit_auto(const Curve& curve, const FitOptions& options = {});
 
 /// The earlier form, with the GM limit beside the options.

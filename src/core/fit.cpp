@@ -531,6 +531,28 @@ double criterion(double cost, std::size_t parameters, std::size_t points) {
     return cost + std::log(static_cast<double>(points)) * static_cast<double>(parameters);
 }
 
+namespace {
+
+// The share of each point's Allan variance the current model leaves unexplained (1 everywhere for no model).
+std::vector<double> unexplained(const Model& current, const std::vector<Point>& points, double tau0) {
+    std::vector<double> excess(points.size());
+    for (std::size_t k = 0; k < points.size(); ++k) {
+        const double explained = current.terms.empty() ? 0 : model_value(current, points[k], tau0);
+        excess[k] = (points[k].avar - explained) / points[k].avar;
+    }
+    return excess;
+}
+
+// A hump term (flicker, gm, gm2) read at point k, with the unexplained share there.
+Term hump_term(const std::string& type, const Point& at, double excess) {
+    const double level = std::sqrt(at.avar * std::max(excess, 0.1));  // relative: no floor in the data's unit
+    if (type == "flicker") return FlickerNoise::from_coefficient(level / flicker_dev_over_B);  // read_off.hpp's constants
+    if (type == "gm2") return read_gm2_from_peak(at.tau, level);
+    return GaussMarkov::from_sigma(at.tau / gauss_markov_peak_tau_over_tc, level / gauss_markov_peak_dev_over_sigma);
+}
+
+}  // namespace
+
 Term starting_term(const std::string& type, const Model& current, const std::vector<Point>& points, double tau0) {
     const Point& first = points.front();
     const Point& last = points.back();
@@ -538,17 +560,37 @@ Term starting_term(const std::string& type, const Model& current, const std::vec
     if (type == "quant") return Quantization::from_coefficient(std::sqrt(first.avar / 3) * first.tau);
     if (type == "rw") return RandomWalk::from_density(std::sqrt(3 * last.avar / last.tau));
     if (type == "ramp") return RateRamp::from_slope(std::sqrt(2 * last.avar) / last.tau);
-    std::size_t at = 0;  // flicker and gm: the point the current model explains least
-    double worst = -1;
-    for (std::size_t k = 0; k < points.size(); ++k) {
-        const double explained = current.terms.empty() ? 0 : model_value(current, points[k], tau0);
-        const double excess = (points[k].avar - explained) / points[k].avar;
-        if (excess > worst) worst = excess, at = k;
+    const std::vector<double> excess = unexplained(current, points, tau0);  // flicker and gm: the point explained least
+    const auto at = static_cast<std::size_t>(std::max_element(excess.begin(), excess.end()) - excess.begin());
+    return hump_term(type, points[at], excess[at]);
+}
+
+std::vector<Term> starting_terms(const std::string& type, const Model& current, const std::vector<Point>& points, double tau0) {
+    std::vector<Term> starts{starting_term(type, current, points, tau0)};
+    if (type != "gm" && type != "gm2") return starts;
+    // The score whose local maxima are the humps: the unexplained share, or with no model the curve itself.
+    std::vector<double> score = unexplained(current, points, tau0);
+    if (current.terms.empty())
+        for (std::size_t k = 0; k < points.size(); ++k) score[k] = std::log(points[k].avar);
+    const std::size_t n = points.size();
+    std::vector<std::size_t> peaks;
+    for (std::size_t k = 0; k < n; ++k)
+        if ((k == 0 || score[k] > score[k - 1]) && (k + 1 == n || score[k] >= score[k + 1])) peaks.push_back(k);
+    std::stable_sort(peaks.begin(), peaks.end(), [&](std::size_t a, std::size_t b) { return score[a] > score[b]; });
+    // The first start is starting_term's (the global maximum of the unexplained share); then the highest other
+    // peaks a decade or more from every start taken, so that noise on one slope does not count twice.
+    const std::vector<double> excess = unexplained(current, points, tau0);
+    std::vector<double> taken{points[static_cast<std::size_t>(std::max_element(excess.begin(), excess.end()) - excess.begin())].tau};
+    for (std::size_t k : peaks) {
+        if (starts.size() == starts_per_hump) break;
+        const bool apart = std::all_of(taken.begin(), taken.end(), [&](double t) {
+            return std::abs(std::log10(points[k].tau / t)) >= 1.0;
+        });
+        if (!apart) continue;
+        taken.push_back(points[k].tau);
+        starts.push_back(hump_term(type, points[k], excess[k]));
     }
-    const double level = std::sqrt(points[at].avar * std::max(worst, 0.1));  // relative: no floor in the data's unit
-    if (type == "flicker") return FlickerNoise::from_coefficient(level / flicker_dev_over_B);  // read_off.hpp's constants
-    if (type == "gm2") return read_gm2_from_peak(points[at].tau, level);
-    return GaussMarkov::from_sigma(points[at].tau / gauss_markov_peak_tau_over_tc, level / gauss_markov_peak_dev_over_sigma);
+    return starts;
 }
 
 bool steeper_than(const std::vector<Point>& points, double limit, bool rising) {
@@ -631,7 +673,10 @@ FitResult fit_auto(const Curve& curve, const FitOptions& options) {
         for (const Term& t : model.terms) same += term_name(t) == name;
         return gate.allows(name) && same < (name == "gm" ? max_gm : 1);
     };
-    for (;;) {
+    // Each step adds the one term that lowers the criterion most; when none does, the pair of terms that does
+    // (white + GM on white + flicker + GM data: from a flicker floor alone, neither term helps by itself, since
+    // the short τ's many degrees of freedom hold the flicker up until white noise takes them over).
+    for (bool pairs = false;;) {
         Model best_model;
         double best_criterion = std::numeric_limits<double>::infinity();
         std::vector<std::string> best_notes;
@@ -643,14 +688,28 @@ FitResult fit_auto(const Curve& curve, const FitOptions& options) {
             std::vector<std::string> notes;
             std::exception_ptr failure;
         };
-        std::vector<Tried> tried(std::size(types));
+        std::vector<std::pair<const char*, Term>> singles;  // each type's starts (starting_terms), in the order of `types`
+        for (const char* name : types)
+            if (may_add(current, name))
+                for (Term& start : df::starting_terms(name, current, points, options.tau0)) singles.emplace_back(name, std::move(start));
+        std::vector<std::vector<Term>> additions;
+        for (std::size_t a = 0; a < singles.size(); ++a) {
+            if (!pairs) {
+                additions.push_back({singles[a].second});
+                continue;
+            }
+            for (std::size_t b = a + 1; b < singles.size(); ++b) {
+                Model with_a = current;
+                with_a.terms.push_back(singles[a].second);
+                if (may_add(with_a, singles[b].first)) additions.push_back({singles[a].second, singles[b].second});
+            }
+        }
+        std::vector<Tried> tried(additions.size());
         parallel_for(static_cast<std::int64_t>(tried.size()), [&](std::int64_t j) {
             Tried& t = tried[static_cast<std::size_t>(j)];
             try {
-                const std::string name = types[static_cast<std::size_t>(j)];
-                if (!may_add(current, name)) return;
                 Model candidate = current;
-                candidate.terms.push_back(df::starting_term(name, current, points, options.tau0));
+                for (const Term& term : additions[static_cast<std::size_t>(j)]) candidate.terms.push_back(term);
                 if (points.size() <= df::parameter_count(candidate)) return;
                 t.fitted = true;
                 t.result = df::fit_structure(candidate, points, options.tau0, range, options.min_edf, t.notes);
@@ -663,13 +722,18 @@ FitResult fit_auto(const Curve& curve, const FitOptions& options) {
             if (!t.fitted) continue;
             if (t.failure) std::rethrow_exception(t.failure);
             const double c = criterion_of(t.result);
-            selection.push_back(to_string(t.result.model) + "  criterion " + std::to_string(c));
+            selection.push_back(to_string(t.result.model) + "  criterion " + std::to_string(c) + (pairs ? " (a pair added)" : ""));
             if (c < best_criterion) best_criterion = c, best_model = t.result.model, best_notes = t.notes;
         }
-        if (!(best_criterion < current_criterion)) break;
+        if (!(best_criterion < current_criterion)) {
+            if (pairs || current.terms.empty()) break;
+            pairs = true;  // no single term helps: try two at once
+            continue;
+        }
         current = best_model;
         current_criterion = best_criterion;
         notes.insert(notes.end(), best_notes.begin(), best_notes.end());
+        pairs = false;
     }
     // Backward pass: a term taken early, while the model was poor, may be dead weight once the others are in.
     // The structures of a pass are fitted a wave at a time (parallel.hpp) and judged in order; the first
@@ -702,19 +766,26 @@ FitResult fit_auto(const Curve& curve, const FitOptions& options) {
     // Exchange pass: forward selection is greedy, and a term taken early (a flicker floor where a GM and a
     // random walk belong) can block a better structure of the same size. Each term is tried replaced by each
     // other candidate; a lower criterion is kept, and the pass repeats (a few rounds at most).
-    const std::size_t type_count = std::size(types);
+    // A slot is a type and one of its starts (starting_terms); a GM may be exchanged for a GM at another hump.
+    std::vector<std::pair<const char*, std::size_t>> slots;
+    for (const char* type : types)
+        for (std::size_t start = 0; start < (std::string(type).rfind("gm", 0) == 0 ? df::starts_per_hump : 1); ++start)
+            slots.emplace_back(type, start);
+    const std::size_t slot_count = slots.size();
     for (int round = 0; round < 3; ++round) {
         bool exchanged = false;
         df::first_accepted(
-            current.terms.size() * type_count,
-            [&](std::size_t k, df::TriedStructure& t) {  // term k / type_count exchanged for types[k % type_count]
-                const std::size_t i = k / type_count;
-                const char* type = types[k % type_count];
+            current.terms.size() * slot_count,
+            [&](std::size_t k, df::TriedStructure& t) {  // term k / slot_count exchanged for slots[k % slot_count]
+                const std::size_t i = k / slot_count;
+                const auto& [type, start] = slots[k % slot_count];
                 Model candidate = current;
                 candidate.terms.erase(candidate.terms.begin() + static_cast<std::ptrdiff_t>(i));
-                if (type == term_name(current.terms[i]) || !may_add(candidate, type)) return;
+                if ((type == term_name(current.terms[i]) && start == 0) || !may_add(candidate, type)) return;
+                std::vector<Term> starts = df::starting_terms(type, candidate, points, options.tau0);
+                if (start >= starts.size()) return;
                 t.fitted = true;  // from here a failure is judged in its place, as the serial loop would throw it
-                candidate.terms.push_back(df::starting_term(type, candidate, points, options.tau0));
+                candidate.terms.push_back(std::move(starts[start]));
                 if (points.size() <= df::parameter_count(candidate)) {
                     t.fitted = false;
                     return;
@@ -723,10 +794,12 @@ FitResult fit_auto(const Curve& curve, const FitOptions& options) {
                 t.criterion = criterion_of(t.result);
             },
             [&](std::size_t k, df::TriedStructure& t) {
-                const std::size_t i = k / type_count;
+                const std::size_t i = k / slot_count;
                 selection.push_back(to_string(t.result.model) + "  criterion " + std::to_string(t.criterion) + " (a term exchanged)");
-                if (!(t.criterion < current_criterion)) return false;
-                notes.push_back(to_string(current.terms[i]) + ": exchanged for " + types[k % type_count] + " (a lower criterion)");
+                // Lower by more than rounding: a GM started at τ0 that collapses back into the white noise it
+                // replaced is the same model, whose criterion differs in the last digits.
+                if (!(t.criterion < current_criterion - 1e-3)) return false;
+                notes.push_back(to_string(current.terms[i]) + ": exchanged for " + slots[k % slot_count].first + " (a lower criterion)");
                 notes.insert(notes.end(), t.notes.begin(), t.notes.end());
                 current = t.result.model;
                 current_criterion = t.criterion;
@@ -735,6 +808,12 @@ FitResult fit_auto(const Curve& curve, const FitOptions& options) {
             });
         if (!exchanged) break;
     }
+    // One order whatever the search's path: the types' (then GM by tc, as fit() returns them), so that the
+    // printed model and the bootstrap's draws (simulated term by term) depend on the structure only.
+    const auto rank = [&types](const Term& t) {
+        return std::find_if(std::begin(types), std::end(types), [&t](const char* name) { return term_name(t) == name; }) - std::begin(types);
+    };
+    std::stable_sort(current.terms.begin(), current.terms.end(), [&rank](const Term& a, const Term& b) { return rank(a) < rank(b); });
     FitResult result = fit(curve, current, options);
     result.criterion = current_criterion;
     result.selection = std::move(selection);
