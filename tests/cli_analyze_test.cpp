@@ -406,3 +406,34 @@ TEST(AnalyzeCli, BadArgumentsFailWithOneLine) {
 }
 
 }  // namespace
+
+namespace {
+
+// An e/n/u-baseline file names its base in a "% ref pos" line, and the header echoes it; without that line
+// the errors are still about the mean (--ref mean, the default), and the header says the file gives no
+// position instead of printing "lat nan deg".
+TEST(CliAnalyze, HeaderOfAnEnuBaselineFileWithAndWithoutItsBase) {
+    const std::string demo = slurp(data_path("gnss/rtklib_demo1_out.pos"));
+    std::string without;
+    std::istringstream lines(demo);
+    for (std::string line; std::getline(lines, line);)
+        if (line.rfind("% ref pos", 0) != 0) without += line + "\n";
+    ASSERT_LT(without.size(), demo.size());
+    const std::string path = scratch_path("enu_without_base.pos");
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs(without.c_str(), f);
+    std::fclose(f);
+    for (const char* ref : {"", " --ref mean"}) {
+        const CommandResult with_base = run_allan("analyze --input '" + data_path("gnss/rtklib_demo1_out.pos") + "'" + ref + " --bootstrap 0");
+        ASSERT_EQ(with_base.status, 0) << with_base.err;
+        EXPECT_NE(with_base.out.find("errors about the mean position:\n#   lat 40.08"), std::string::npos) << with_base.out;
+        const CommandResult bare = run_allan("analyze --input '" + path + "'" + ref + " --bootstrap 0");
+        ASSERT_EQ(bare.status, 0) << bare.err;
+        EXPECT_NE(bare.out.find("errors about the mean position:\n#   (e/n/u baselines: the file gives no geodetic position)"),
+                  std::string::npos) << bare.out;
+        EXPECT_EQ(bare.out.find("nan"), std::string::npos) << bare.out;
+    }
+}
+
+}  // namespace

@@ -191,9 +191,8 @@ TEST(Fit, PppTable7StructureFlickerPlusGaussMarkov) {
             sds[i].push_back(r.parameters[i].sd);
         }
     }
-    // fit_auto finds flicker + GM in 22 of 40 seeds (301–340; 25 before the pair step and the GM starts at each
-    // hump, which find structures of lower criterion in 3 more: white + a short GM for flicker's short τ):
-    // p ≈ 0.55, and P(found <= 2 | 8, 0.55) = 0.09.
+    // fit_auto finds flicker + GM in 25 of 40 seeds (301–340; 27 of 40 with the earlier polar-method normals):
+    // p ≈ 0.62, and P(found <= 2 | 8, 0.62) = 0.04.
     EXPECT_GE(found, 3) << "flicker + GM found in " << found << " of " << kSeeds;
     for (std::size_t i = 0; i < 3; ++i) {
         std::sort(estimates[i].begin(), estimates[i].end());

@@ -387,13 +387,13 @@ void first_accepted(std::size_t count, Try&& try_one, Judge&& judge) {
 /// adding at each step the term (white, flicker, rw, one more GM up to FitOptions::max_gm; gm2, ramp and quant only where
 /// the curve shows their slopes, CandidateGate; quant also for quantised data, FitOptions::quantum) that
 /// lowers the criterion cost + ln(points)·parameters (BIC-like; the cost is a χ² of correlated points, so
-/// the penalty is deliberately strong), each GM from each of its starts (starting_terms), until no addition
-/// lowers it, and then the pair of additions that does, if any (and single steps again); a term that ends at
+/// the penalty is deliberately strong), until no addition lowers it; then, where the cost still exceeds three
+/// per point, a GM from each of its other starts (starting_terms), and then the pair of additions that lowers
+/// it, if any (and single steps again); a term that ends at
 /// the edge of its identifiable range is replaced by the term it degenerates to (white below 2τ0; beyond the
 /// span a random walk for a GM, a ramp for a gm2 — judged at a gm2's peak τ) and the structure refitted; then a
 /// backward pass drops any term whose removal does not raise the criterion, and an exchange pass replaces any
-/// term by another candidate (a GM by a GM from another start) where that lowers the criterion by more than
-/// 1e-3. The result's terms are put in the order of the candidate types (white, flicker, rw, quant, ramp, gm,
+/// term by another candidate (from starting_term) where that lowers the criterion by more than 1e-3. The result's terms are put in the order of the candidate types (white, flicker, rw, quant, ramp, gm,
 /// gm2) and fitted as fit() does.
 FitResult fit_auto(const Curve& curve, const FitOptions& options = {});
 

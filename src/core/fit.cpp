@@ -673,12 +673,18 @@ FitResult fit_auto(const Curve& curve, const FitOptions& options) {
         for (const Term& t : model.terms) same += term_name(t) == name;
         return gate.allows(name) && same < (name == "gm" ? max_gm : 1);
     };
-    // Each step adds the one term that lowers the criterion most; when none does, the pair of terms that does
-    // (white + GM on white + flicker + GM data: from a flicker floor alone, neither term helps by itself, since
-    // the short τ's many degrees of freedom hold the flicker up until white noise takes them over).
-    for (bool pairs = false;;) {
+    // Each step adds the one term that lowers the criterion most. When none does, the GMs started at the other
+    // humps of what the model leaves unexplained (starting_terms) are tried, and then, where the structure is
+    // plainly wrong, pairs of terms: white + GM on white + flicker + GM data, where from a flicker floor alone
+    // neither term helps by itself (the short τ's many degrees of freedom hold the flicker up until white noise
+    // takes them over) and the GM started at the worst-explained point, τ0, collapses into white noise. The
+    // dearer stages run only where the plain step is stuck on a plainly wrong structure, so every other search
+    // costs what it did.
+    enum class Stage { plain, other_humps, pairs };
+    double current_cost = std::numeric_limits<double>::infinity();
+    for (Stage stage = Stage::plain;;) {
         Model best_model;
-        double best_criterion = std::numeric_limits<double>::infinity();
+        double best_criterion = std::numeric_limits<double>::infinity(), best_cost = best_criterion;
         std::vector<std::string> best_notes;
         // The candidates are fitted on up to threads() threads, each into its own slot, and judged in the
         // order of `types` (a failure too): the choice is the same for any thread count.
@@ -688,13 +694,16 @@ FitResult fit_auto(const Curve& curve, const FitOptions& options) {
             std::vector<std::string> notes;
             std::exception_ptr failure;
         };
-        std::vector<std::pair<const char*, Term>> singles;  // each type's starts (starting_terms), in the order of `types`
-        for (const char* name : types)
-            if (may_add(current, name))
-                for (Term& start : df::starting_terms(name, current, points, options.tau0)) singles.emplace_back(name, std::move(start));
+        std::vector<std::pair<const char*, Term>> singles;  // each type's starts, in the order of `types`
+        for (const char* name : types) {
+            if (!may_add(current, name)) continue;
+            std::vector<Term> starts = df::starting_terms(name, current, points, options.tau0);
+            const std::size_t from = stage == Stage::other_humps ? 1 : 0, to = stage == Stage::plain ? 1 : starts.size();
+            for (std::size_t k = from; k < to; ++k) singles.emplace_back(name, std::move(starts[k]));
+        }
         std::vector<std::vector<Term>> additions;
         for (std::size_t a = 0; a < singles.size(); ++a) {
-            if (!pairs) {
+            if (stage != Stage::pairs) {
                 additions.push_back({singles[a].second});
                 continue;
             }
@@ -722,18 +731,24 @@ FitResult fit_auto(const Curve& curve, const FitOptions& options) {
             if (!t.fitted) continue;
             if (t.failure) std::rethrow_exception(t.failure);
             const double c = criterion_of(t.result);
-            selection.push_back(to_string(t.result.model) + "  criterion " + std::to_string(c) + (pairs ? " (a pair added)" : ""));
-            if (c < best_criterion) best_criterion = c, best_model = t.result.model, best_notes = t.notes;
+            selection.push_back(to_string(t.result.model) + "  criterion " + std::to_string(c) +
+                                (stage == Stage::pairs ? " (a pair added)" : stage == Stage::other_humps ? " (a GM at another hump)" : ""));
+            if (c < best_criterion) best_criterion = c, best_cost = t.result.cost, best_model = t.result.model, best_notes = t.notes;
         }
         if (!(best_criterion < current_criterion)) {
-            if (pairs || current.terms.empty()) break;
-            pairs = true;  // no single term helps: try two at once
+            // The dearer stages only where the structure is plainly wrong, a cost over three per point (one that
+            // follows the curve costs about one per point, the model error included): the pairs are the search's
+            // dearest step (~50 fits of 4–5 terms), and a fitting model needs neither.
+            const bool wrong = current_cost > 3.0 * static_cast<double>(points.size());
+            if (!wrong || stage == Stage::pairs || current.terms.empty()) break;
+            stage = stage == Stage::plain ? Stage::other_humps : Stage::pairs;
             continue;
         }
         current = best_model;
         current_criterion = best_criterion;
+        current_cost = best_cost;
         notes.insert(notes.end(), best_notes.begin(), best_notes.end());
-        pairs = false;
+        stage = Stage::plain;
     }
     // Backward pass: a term taken early, while the model was poor, may be dead weight once the others are in.
     // The structures of a pass are fitted a wave at a time (parallel.hpp) and judged in order; the first
@@ -766,26 +781,21 @@ FitResult fit_auto(const Curve& curve, const FitOptions& options) {
     // Exchange pass: forward selection is greedy, and a term taken early (a flicker floor where a GM and a
     // random walk belong) can block a better structure of the same size. Each term is tried replaced by each
     // other candidate; a lower criterion is kept, and the pass repeats (a few rounds at most).
-    // A slot is a type and one of its starts (starting_terms); a GM may be exchanged for a GM at another hump.
-    std::vector<std::pair<const char*, std::size_t>> slots;
-    for (const char* type : types)
-        for (std::size_t start = 0; start < (std::string(type).rfind("gm", 0) == 0 ? df::starts_per_hump : 1); ++start)
-            slots.emplace_back(type, start);
-    const std::size_t slot_count = slots.size();
+    // (One start per type here: the exchange pass is tried for every term, and the forward steps' GM starts
+    // at each hump would make it the search's dearest part.)
+    const std::size_t type_count = std::size(types);
     for (int round = 0; round < 3; ++round) {
         bool exchanged = false;
         df::first_accepted(
-            current.terms.size() * slot_count,
-            [&](std::size_t k, df::TriedStructure& t) {  // term k / slot_count exchanged for slots[k % slot_count]
-                const std::size_t i = k / slot_count;
-                const auto& [type, start] = slots[k % slot_count];
+            current.terms.size() * type_count,
+            [&](std::size_t k, df::TriedStructure& t) {  // term k / type_count exchanged for types[k % type_count]
+                const std::size_t i = k / type_count;
+                const char* type = types[k % type_count];
                 Model candidate = current;
                 candidate.terms.erase(candidate.terms.begin() + static_cast<std::ptrdiff_t>(i));
-                if ((type == term_name(current.terms[i]) && start == 0) || !may_add(candidate, type)) return;
-                std::vector<Term> starts = df::starting_terms(type, candidate, points, options.tau0);
-                if (start >= starts.size()) return;
+                if (type == term_name(current.terms[i]) || !may_add(candidate, type)) return;
                 t.fitted = true;  // from here a failure is judged in its place, as the serial loop would throw it
-                candidate.terms.push_back(std::move(starts[start]));
+                candidate.terms.push_back(df::starting_term(type, candidate, points, options.tau0));
                 if (points.size() <= df::parameter_count(candidate)) {
                     t.fitted = false;
                     return;
@@ -794,12 +804,12 @@ FitResult fit_auto(const Curve& curve, const FitOptions& options) {
                 t.criterion = criterion_of(t.result);
             },
             [&](std::size_t k, df::TriedStructure& t) {
-                const std::size_t i = k / slot_count;
+                const std::size_t i = k / type_count;
                 selection.push_back(to_string(t.result.model) + "  criterion " + std::to_string(t.criterion) + " (a term exchanged)");
                 // Lower by more than rounding: a GM started at τ0 that collapses back into the white noise it
                 // replaced is the same model, whose criterion differs in the last digits.
                 if (!(t.criterion < current_criterion - 1e-3)) return false;
-                notes.push_back(to_string(current.terms[i]) + ": exchanged for " + slots[k % slot_count].first + " (a lower criterion)");
+                notes.push_back(to_string(current.terms[i]) + ": exchanged for " + types[k % type_count] + " (a lower criterion)");
                 notes.insert(notes.end(), t.notes.begin(), t.notes.end());
                 current = t.result.model;
                 current_criterion = t.criterion;
