@@ -569,7 +569,8 @@ std::vector<Term> starting_terms(const std::string& type, const Model& current, 
     std::vector<Term> starts{starting_term(type, current, points, tau0)};
     if (type != "gm" && type != "gm2") return starts;
     // The score whose local maxima are the humps: the unexplained share, or with no model the curve itself.
-    std::vector<double> score = unexplained(current, points, tau0);
+    const std::vector<double> excess = unexplained(current, points, tau0);
+    std::vector<double> score = excess;
     if (current.terms.empty())
         for (std::size_t k = 0; k < points.size(); ++k) score[k] = std::log(points[k].avar);
     const std::size_t n = points.size();
@@ -579,7 +580,6 @@ std::vector<Term> starting_terms(const std::string& type, const Model& current, 
     std::stable_sort(peaks.begin(), peaks.end(), [&](std::size_t a, std::size_t b) { return score[a] > score[b]; });
     // The first start is starting_term's (the global maximum of the unexplained share); then the highest other
     // peaks a decade or more from every start taken, so that noise on one slope does not count twice.
-    const std::vector<double> excess = unexplained(current, points, tau0);
     std::vector<double> taken{points[static_cast<std::size_t>(std::max_element(excess.begin(), excess.end()) - excess.begin())].tau};
     for (std::size_t k : peaks) {
         if (starts.size() == starts_per_hump) break;
