@@ -40,13 +40,12 @@ three_runs "allan simulate 2e7 values to text" "$allan" simulate --model 'white(
 three_runs "mawk sum of the 2e7 lines" mawk '{ s += $1 } END { print s }' "$text"
 three_runs "allan dev on the 2e7-line text" "$allan" dev --input "$text"
 [ -f "$binary" ] || "$allan" simulate --model 'white(N=1)' --tau0 1 --n 30000000 --seed 2 --output "$binary"
-three_runs "numpy fromfile + oadev of the 3e7 .f64" /usr/bin/python3 -c "
-import numpy as np
+three_runs "numpy fromfile + oadev of the 3e7 .f64" /usr/bin/python3 -B -c "
+import sys, numpy as np
+sys.path.insert(0, '$here')
+from numpy_oadev_reference import oadev, octave
 y = np.fromfile('$binary', dtype='<f8')
-x = np.concatenate(([0.0], np.cumsum(y)))
-for m in [2**k for k in range(64) if 2**k <= len(y) // 2]:
-    d = x[2*m:] - 2*x[m:-m] + x[:-2*m]
-    np.sqrt(np.sum(d*d) / (2.0 * len(d) * m * m))
+oadev(y, 1.0, octave(len(y)))
 "
 three_runs "allan dev on the 3e7 .f64" "$allan" dev --input "$binary"
 three_runs "allan dev --stream on the 3e7 .f64" "$allan" dev --stream --input "$binary"

@@ -254,14 +254,12 @@ nlohmann::json analysis_json(const AnalyzeOptions& o, const SolutionErrors& read
 void print_accuracy(const AnalyzeOptions& o, const SolutionErrors& read, const std::vector<AxisAnalysis>& axes, const DisplayUnit& u) {
     const io::ErrorSeries& s = read.errors;
     const io::ErrorStatistics& st = read.statistics;
-    const bool mean = (o.solution.ref.empty() || o.solution.ref == "mean") && o.solution.ref_ecef.empty() &&
-                      o.solution.ref_file.empty();
     std::printf("# allan analyze: %s (%s, %s)\n", o.solution.input.c_str(), read.file.format.c_str(),
                 io::to_string(read.file.time_system));
     std::printf("# %lld epochs at %g s (%lld gaps, %lld filtered, %lld skipped); errors about %s:\n",
                 static_cast<long long>(s.epochs), s.grid.tau0, static_cast<long long>(s.gaps),
                 static_cast<long long>(s.filtered), static_cast<long long>(read.file.skipped),
-                mean ? "the mean position" : "the given reference");
+                read.reference == io::ReferenceChoice::Kind::mean ? "the mean position" : "the given reference");
     if (std::isfinite(s.reference.lat) && std::isfinite(s.reference.lon) && std::isfinite(s.reference.h))
         std::printf("#   lat %.9f deg, lon %.9f deg, h %.4f m\n", s.reference.lat, s.reference.lon, s.reference.h);
     else  // an e/n/u-baseline file without a "ref pos" line: its errors are relative to a base it does not name

@@ -36,7 +36,7 @@ SolutionErrors read_solution_errors(const SolutionOptions& o) {
     const int given = !o.ref.empty() + !o.ref_ecef.empty() + !o.ref_file.empty();
     if (given > 1) throw invalid_argument("give one of --ref, --ref-ecef and --ref-file");
     const io::TimeWindow window = o.window.window();  // a bad window fails before the file is read
-    SolutionErrors out{io::read_solution(o.input, o.format, io::SolutionReadOptions{o.date}), {}, {}, std::nullopt, {}};
+    SolutionErrors out{io::read_solution(o.input, o.format, io::SolutionReadOptions{o.date}), io::ReferenceChoice::Kind::mean, {}, {}, std::nullopt, {}};
     io::ReferenceChoice ref = io::ReferenceChoice::mean();
     if (!o.ref.empty()) ref = io::ReferenceChoice::parse(o.ref);
     if (!o.ref_ecef.empty()) ref = io::ReferenceChoice::parse(o.ref_ecef, true);
@@ -47,6 +47,7 @@ SolutionErrors read_solution_errors(const SolutionOptions& o) {
     std::optional<io::SolutionFile> windowed;  // the whole file is not copied
     if (!window.whole()) windowed = io::apply_window(out.file, window);
     const io::SolutionFile& kept = windowed ? *windowed : out.file;
+    out.reference = ref.kind;
     out.errors = io::gnss_errors(kept, ref, o.quality);
     out.statistics = io::error_statistics(out.errors);
     if (o.window.given()) out.window = solution_window(window, out.file, kept, out.errors);

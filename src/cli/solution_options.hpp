@@ -34,6 +34,7 @@ void add_solution_options(CLI::App& cmd, SolutionOptions& options);
 
 struct SolutionErrors {
     io::SolutionFile file;
+    io::ReferenceChoice::Kind reference = io::ReferenceChoice::Kind::mean;  ///< what the errors are about
     io::ErrorSeries errors;
     io::ErrorStatistics statistics;
     std::optional<WindowReport> window;  ///< when --skip or --duration was given

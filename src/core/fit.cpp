@@ -566,10 +566,11 @@ Term starting_term(const std::string& type, const Model& current, const std::vec
 }
 
 std::vector<Term> starting_terms(const std::string& type, const Model& current, const std::vector<Point>& points, double tau0) {
-    std::vector<Term> starts{starting_term(type, current, points, tau0)};
-    if (type != "gm" && type != "gm2") return starts;
-    // The score whose local maxima are the humps: the unexplained share, or with no model the curve itself.
+    if (type != "gm" && type != "gm2") return {starting_term(type, current, points, tau0)};
     const std::vector<double> excess = unexplained(current, points, tau0);
+    const auto worst = static_cast<std::size_t>(std::max_element(excess.begin(), excess.end()) - excess.begin());
+    std::vector<Term> starts{hump_term(type, points[worst], excess[worst])};  // starting_term's
+    // The score whose local maxima are the humps: the unexplained share, or with no model the curve itself.
     std::vector<double> score = excess;
     if (current.terms.empty())
         for (std::size_t k = 0; k < points.size(); ++k) score[k] = std::log(points[k].avar);
@@ -578,9 +579,9 @@ std::vector<Term> starting_terms(const std::string& type, const Model& current, 
     for (std::size_t k = 0; k < n; ++k)
         if ((k == 0 || score[k] > score[k - 1]) && (k + 1 == n || score[k] >= score[k + 1])) peaks.push_back(k);
     std::stable_sort(peaks.begin(), peaks.end(), [&](std::size_t a, std::size_t b) { return score[a] > score[b]; });
-    // The first start is starting_term's (the global maximum of the unexplained share); then the highest other
-    // peaks a decade or more from every start taken, so that noise on one slope does not count twice.
-    std::vector<double> taken{points[static_cast<std::size_t>(std::max_element(excess.begin(), excess.end()) - excess.begin())].tau};
+    // After starting_term's (the global maximum of the unexplained share), the highest other peaks a decade or
+    // more from every start taken, so that noise on one slope does not count twice.
+    std::vector<double> taken{points[worst].tau};
     for (std::size_t k : peaks) {
         if (starts.size() == starts_per_hump) break;
         const bool apart = std::all_of(taken.begin(), taken.end(), [&](double t) {
@@ -707,11 +708,10 @@ FitResult fit_auto(const Curve& curve, const FitOptions& options) {
                 additions.push_back({singles[a].second});
                 continue;
             }
-            for (std::size_t b = a + 1; b < singles.size(); ++b) {
-                Model with_a = current;
-                with_a.terms.push_back(singles[a].second);
+            Model with_a = current;
+            with_a.terms.push_back(singles[a].second);
+            for (std::size_t b = a + 1; b < singles.size(); ++b)
                 if (may_add(with_a, singles[b].first)) additions.push_back({singles[a].second, singles[b].second});
-            }
         }
         std::vector<Tried> tried(additions.size());
         parallel_for(static_cast<std::int64_t>(tried.size()), [&](std::int64_t j) {

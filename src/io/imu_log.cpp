@@ -6,6 +6,8 @@
 #include <allan/io/file_text.hpp>
 #include <allan/models.hpp>
 
+#include "line_fields.hpp"
+
 #include <zlib.h>
 
 #include <algorithm>
@@ -53,15 +55,11 @@ std::vector<std::string> first_lines(const Source& source) {
         if (got < 0) throw parse_error(source.name, 0, 0, "cannot read");
         head.resize(static_cast<std::size_t>(got));
     }
+    // Up to the last line end: the last, maybe cut, line is not needed.
+    const std::size_t complete = head.find_last_of("\r\n");
+    detail::TextLines text(std::string_view(head).substr(0, complete == std::string::npos ? 0 : complete + 1), true);
     std::vector<std::string> lines;
-    std::size_t start = 0;
-    while (start < head.size()) {
-        std::size_t end = head.find_first_of("\r\n", start);
-        if (end == std::string::npos) break;  // the last, maybe cut, line is not needed
-        lines.push_back(head.substr(start, end - start));
-        start = end + 1;
-        if (head[end] == '\r' && start < head.size() && head[start] == '\n') ++start;
-    }
+    for (std::string_view line; text.next(line);) lines.emplace_back(line);
     return lines;
 }
 
@@ -221,14 +219,9 @@ private:
 std::int64_t line_of_row(const Source& source, std::int64_t skip_rows, std::int64_t row) {
     RowLine finder(skip_rows, row);
     if (source.text) {
-        const std::string& text = *source.text;
-        for (std::size_t start = 0; start < text.size();) {
-            std::size_t end = text.find_first_of("\r\n", start);
-            if (end == std::string::npos) end = text.size();
-            if (finder.feed(std::string_view(text).substr(start, end - start))) break;
-            start = end + 1;
-            if (end < text.size() && text[end] == '\r' && start < text.size() && text[start] == '\n') ++start;
-        }
+        detail::TextLines text(*source.text, true);
+        for (std::string_view line; text.next(line);)
+            if (finder.feed(line)) break;
         return finder.line();
     }
     gzFile file = gzopen(source.name.c_str(), "rb");
